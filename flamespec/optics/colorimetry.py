@@ -21,6 +21,7 @@ import numpy as np
 
 from flamespec import constants as C
 from flamespec.errors import ValidationError
+from flamespec.optics.cie_data import CMFS_NAME, cie_array
 
 __all__ = ["cmf_bin_weights", "spectral_to_XYZ", "radiance_to_XYZ", "xy_from_XYZ", "dominant_wavelength", "luminance",
            "whitepoint_xy", "colour_science", "CMFS_NAME"]
@@ -36,17 +37,15 @@ def colour_science(module: str = "colour"):
     return importlib.import_module(module)
 
 
-#: The colour-matching functions used (colour-science's key).
-CMFS_NAME = "CIE 1931 2 Degree Standard Observer"
 _NM = 1e-9
 
 
 @lru_cache(maxsize=1)
 def _cmf_table():
-    """(wavelengths [m], CMF values (N, 3), cumulative integral at the nodes [m]) of the CIE 1931 2 degree CMFs."""
-    cmfs = colour_science().MSDS_CMFS[CMFS_NAME]
-    lam = np.asarray(cmfs.wavelengths, dtype=float) * _NM
-    val = np.asarray(cmfs.values, dtype=float)
+    """(wavelengths [m], CMF values (N, 3), cumulative integral at the nodes [m]) of the CIE 1931 2 degree CMFs
+    (colour-science's table, bundled: :mod:`flamespec.optics.cie_data`, so a render does not import colour-science)."""
+    lam = cie_array("cmf_wavelength_nm") * _NM
+    val = np.array(cie_array("cmf_values"))
     cum = np.concatenate([np.zeros((1, 3)), np.cumsum(0.5 * (val[1:] + val[:-1]) * np.diff(lam)[:, None], axis=0)])
     for a in (lam, val, cum):
         a.setflags(write=False)
@@ -62,7 +61,9 @@ def whitepoint_xy(name: str = "D65") -> np.ndarray:
     """
     if name == "E":
         return np.array([1.0 / 3.0, 1.0 / 3.0])
-    try:
+    if name == "D65":
+        return np.array(cie_array("d65_xy"))        # colour-science's value, bundled (cie_data)
+    try:                                            # any other CIE illuminant: colour-science's table itself
         return np.asarray(colour_science().CCS_ILLUMINANTS[CMFS_NAME][name], dtype=float).copy()
     except KeyError:
         raise ValidationError(f"unknown white point {name!r}; expected 'D65', 'E' or an xy pair") from None
