@@ -135,28 +135,27 @@ def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *
     score = (S[:, idx] * pk / M[:, None]).max(axis=0)
     order = idx[np.argsort(score, kind="stable")]
 
-    def removed_error(m):
-        if m == 0:
-            return 0.0
-        r = order[:m]
-        part = spectrum(r)
-        return float((part.max(axis=-1) / M).max())
-
-    # cheap safe start: the sum of peak bounds never underestimates the removed error
+    # The removed sum grows with the prefix of the ranking, and the spectrum is linear in the lines, so the
+    # longest admissible prefix is found by a galloping search on an accumulated prefix spectrum: chunks of
+    # doubling size are added while the bound holds; after the first chunk that breaks it, the chunk size halves
+    # at every probe (a bisection of that chunk) down to one line.  Every probe deposits only its chunk, so the
+    # whole search costs ~2-3 depositions of the lines instead of one per bisection step (~log2(n) + 2); the
+    # prefix found is the same.  Start from the cheap safe prefix: the sum of peak bounds never underestimates
+    # the removed error.
     cums = np.cumsum(np.sort(score))
-    lo = int(np.searchsorted(cums, eps, side="right"))
-    lo = min(lo, order.size)
-    hi = order.size
-    if removed_error(hi) <= eps:
-        lo = hi
-    else:
-        while hi - lo > 1:  # invariant: removed_error(lo) <= eps < removed_error(hi)
-            mid = (lo + hi) // 2
-            if removed_error(mid) <= eps:
-                lo = mid
-            else:
-                hi = mid
+    lo = min(int(np.searchsorted(cums, eps, side="right")), order.size)
+    prefix = np.asarray(spectrum(order[:lo]), dtype=float).reshape(full.shape) if lo else np.zeros_like(full)
+    step, hi = max(64, lo), None      # invariant: removing order[:lo] keeps the bound, order[:hi] breaks it
+    while lo < order.size and (hi is None or hi - lo > 1):
+        n = min(step, order.size - lo) if hi is None else (hi - lo) // 2
+        trial = prefix + np.asarray(spectrum(order[lo:lo + n]), dtype=float).reshape(full.shape)
+        if float((trial.max(axis=-1) / M).max()) <= eps:
+            prefix, lo = trial, lo + n
+            step *= 2
+        else:
+            hi = lo + n
+    bound = float((prefix.max(axis=-1) / M).max()) if lo else 0.0
     keep[order[:lo]] = False
-    return CullResult(keep, removed_error(lo), L, int(keep.sum()), n_unreach)
+    return CullResult(keep, bound, L, int(keep.sum()), n_unreach)
 
 

@@ -60,9 +60,11 @@ _SERIES_COEF = np.array([_B[j] / (math.factorial(j) * (j + 3)) for j in range(_N
 # integrand x^3/(e^x - 1) is analytic apart from poles at x = 2 pi i m; for an interval of half-width h the
 # Bernstein-ellipse parameter is rho >= 2 pi / h, and the factor e^-x contributes an error ~ h^(2N) / (2N)!:
 #   dx <= 0.05 with N = 4:  < 1e-17;  dx <= 0.5 with N = 8:  < 1e-19;  dx <= 2 with N = 16:  < 1e-25
-# (relative), i.e. every bin is exact to rounding (checked against N = 32 in the tests).
+# (relative), i.e. every bin is exact to rounding (checked against N = 32 in the tests).  The bins of a grid
+# refined around lines are far narrower (dx ~ 1e-5): there N = 2 suffices; measured against N = 16 over
+# x in [1e-3, 600], its worst relative error is 4.6e-14 at dx = 1e-4 and falls as dx^4 below.
 _GL_TIERS = tuple((dx_max, *np.polynomial.legendre.leggauss(order)) for dx_max, order in
-                  ((0.05, 4), (0.5, 8), (2.0, 16)))
+                  ((1e-4, 2), (0.05, 4), (0.5, 8), (2.0, 16)))
 _GL_MAX_DX = 2.0
 #: above this x the integrand is evaluated through logarithms (exp(-x) would be denormal near x = 708)
 _X_LOG = 600.0
