@@ -130,6 +130,15 @@ _REFS = (
               "Fire Safety J. 5, 103-108", "10.1016/0379-7112(83)90002-7"),
     Reference("Babrauskas 1983", "Babrauskas, V.", 1983, "Estimating large pool fire burning rates",
               "Fire Technology 19, 251-261", "10.1007/BF02380810"),
+    Reference("Mudan 1984", "Mudan, K. S.", 1984, "Thermal radiation hazards from hydrocarbon pool fires (the AGA "
+              "1974 flame-tilt correlation, cos theta = u*^-1/2 for u* > 1)", "Prog. Energy Combust. Sci. 10, 59-80",
+              "10.1016/0360-1285(84)90119-1"),
+    Reference("Thomas 1963", "Thomas, P. H.", 1963, "The size of flames from natural fires",
+              "9th Symposium (International) on Combustion, The Combustion Institute, 844-859",
+              "10.1016/S0082-0784(63)80091-0"),
+    Reference("Briggs 1975", "Briggs, G. A.", 1975, "Plume rise predictions (the 2/3 law, z = 1.6 F^1/3 x^2/3 / U)",
+              "in Lectures on Air Pollution and Environmental Impact Analyses, American Meteorological Society, "
+              "Boston, 59-111"),
     Reference("GRI-Mech 3.0", "Smith, G. P. et al.", 1999, "GRI-Mech 3.0", "Gas Research Institute",
               url="http://combustion.berkeley.edu/gri-mech/"),
     Reference("Cantera", "Goodwin, D. G., Speth, R. L., Moffat, H. K., Weber, B. W.", 2023, "Cantera: an "

@@ -8,7 +8,8 @@ def test_every_reference_is_complete():
         assert ref.key == key and ref.authors and ref.title and ref.where and 1800 < ref.year < 2100
         # books and standards without a DOI name their publisher
         assert ref.doi or ref.url or key in ("CIE 015:2004", "IEC 61966-2-1", "Siegel & Howell 2002",
-                                             "Abramowitz & Stegun 1964", "Alkemade 1982")
+                                             "Abramowitz & Stegun 1964", "Alkemade 1982",
+                                             "Briggs 1975")
         assert str(ref).startswith(ref.authors)
 
 

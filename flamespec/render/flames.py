@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from typing import Callable
 
+from flamespec.render.crosswind import bonfire_crosswind, crosswind_fire, heptane_pool_fire
 from flamespec.render.laminar_flames import (
     SEED_METALS,
     FlameletTable,
@@ -48,6 +49,7 @@ __all__ = [
     "laminar_jet_mixture_fraction", "laminar_jet_parameters", "mccaffrey_centreline_temperature_rise",
     "heskestad_flame_height", "heskestad_plume_half_width", "babrauskas_pool_heat_release_rate",
     "fractal_noise", "laminar_diffusion_flame", "pool_fire", "seeded_flame", "EXAMPLES", "list_examples",
+    "crosswind_fire",
     "SEED_METALS",
 ]
 
@@ -56,6 +58,8 @@ __all__ = [
 EXAMPLES: dict[str, Callable[..., Volume]] = {
     "candle": laminar_diffusion_flame,
     "pool-fire": pool_fire,
+    "heptane-pool-fire": heptane_pool_fire,
+    "bonfire-crosswind": bonfire_crosswind,
     **{f"{m.lower()}-flame": (lambda resolution=64, _m=m, **kw: seeded_flame(_m, resolution, **kw))
        for m in SEED_METALS},
 }
@@ -63,6 +67,10 @@ EXAMPLES: dict[str, Callable[..., Volume]] = {
 _DESCRIPTIONS = {
     "candle": "candle-sized laminar CH4/air jet flame: Cantera GRI-3.0 flamelet + laminar-jet Z field, prescribed soot",
     "pool-fire": "0.3 m n-heptane pool fire: McCaffrey plume temperatures, fractal turbulence, soot fv ~ 3e-6",
+    "heptane-pool-fire": "P&P Fig. 4: 1 m n-heptane pool fire (~2.4 MW) in a 1 m/s breeze, tilted 25 deg (AGA "
+                         "correlation), plume bent by Briggs' 2/3 law",
+    "bonfire-crosswind": "P&P Fig. 4: 1 m wood bonfire (~340 kW, prescribed fuel) in a 3 m/s crosswind, tilted 64 deg "
+                         "(AGA correlation), plume bent by Briggs' 2/3 law",
     **{f"{m.lower()}-flame": f"laminar CH4/air flame seeded with {DEFAULT_SALTS[m]} through the fuel (peak 1e18 "
                              f"{m} m^-3; atoms, ions and molecules by the flame equilibrium), no soot"
        for m in SEED_METALS},

@@ -20,11 +20,14 @@ from flamespec import constants as C
 from flamespec.arrays import readonly
 from flamespec.errors import OutOfRangeError, UnknownSpeciesError, ValidationError
 from flamespec.render.seeding import DEFAULT_SALTS, seeded_species
+from flamespec.render.options import RESOLUTION_RANGE
 from flamespec.render.volume import Volume, near_cubic_grid
+from flamespec.validate import require_int
 from flamespec.spectra.chemiluminescence import excited_state_densities
 
 __all__ = ["FlameletTable", "load_flamelet_table", "flamelet_table_path", "laminar_jet_parameters",
-           "laminar_jet_mixture_fraction", "laminar_diffusion_flame", "seeded_flame", "SEED_METALS"]
+           "laminar_jet_mixture_fraction", "laminar_diffusion_flame", "seeded_flame", "SEED_METALS",
+           "laminar_grid_cells", "DEFAULT_HEIGHT_FLAME_LENGTHS", "RESOLUTION_FLAME_LENGTHS"]
 
 _DATA = Path(__file__).resolve().parent / "data"
 
@@ -205,14 +208,16 @@ def laminar_diffusion_flame(resolution: int = 64, *, flame_length: float = 0.05,
 
     Parameters
     ----------
-    resolution : int, cells along the longest (vertical) axis
+    resolution : int, cells per 1.5 flame lengths (voxel size 1.5 L_f / resolution; the default 2.5 L_f box has
+        round(resolution * 2.5 / 1.5) cells along its vertical axis, see :func:`laminar_grid_cells`)
     flame_length : float, height of the stoichiometric flame tip [m] (candle: 0.03-0.08)
     flame_radius : float, largest radius of the stoichiometric surface [m]
     soot : bool, include the prescribed soot volume fraction
     soot_peak : float, peak soot volume fraction [-] (candle / small laminar flames: 1e-7 .. 1e-6)
     species : iterable of str, flamelet species to store (H2O, CO2, CO, H2, O2, CH4, N2, OH, C2H2)
     table : str, shipped flamelet table name
-    height, half_width : float, box height (default 1.5 L_f) and half-width (default 4 flame_radius) [m]
+    height, half_width : float, box height (default :data:`DEFAULT_HEIGHT_FLAME_LENGTHS` = 2.5 L_f, tall enough that
+        the hot plume above the tip is not cut visibly) and half-width (default 4 flame_radius) [m]
     chemiluminescence : optional peak excited-state mole fractions {"CH*": x, "C2*": x, "OH*": x}: adds the
         non-LTE emitters' densities in the reaction zone (:func:`flamespec.spectra.chemiluminescence.
         excited_state_densities`, about Z_st); None (default): no emitters, as before (no sourced yields ship)
@@ -232,17 +237,36 @@ def laminar_diffusion_flame(resolution: int = 64, *, flame_length: float = 0.05,
     return vol
 
 
+#: Default box height in flame lengths: the plume above the tip stays hot (Z_c ~ x0 / x on the axis), and a box of
+#: 1.5 L_f cut it at 1794 K, a flat top 72/255 bright in the displayed Na flame; at 2.5 L_f the top layer is at
+#: 1383 K and the cut is invisible (benchmarks/results/laminar_height.md: luminance lost through the top face
+#: <= 3e-3 at 1.5 L_f, <= 2.2e-6 at 2.5 L_f for Li, Na, K, ...; 0/255 at the top edge of every displayed flame).
+DEFAULT_HEIGHT_FLAME_LENGTHS = 2.5
+#: ``resolution`` counts the cells over this many flame lengths (the voxel size h = 1.5 L_f / resolution, as when
+#: the box was 1.5 L_f tall), so a taller box gets more cells, not coarser ones.
+RESOLUTION_FLAME_LENGTHS = 1.5
+
+
+def laminar_grid_cells(resolution: int, flame_length: float, height: float) -> int:
+    """Cells along the vertical axis of a laminar flame's box of ``height`` [m]: voxel size
+    h = :data:`RESOLUTION_FLAME_LENGTHS` L_f / ``resolution``, round(height / h) cells (at least 2)."""
+    resolution = require_int("resolution", int(resolution) if isinstance(resolution, np.integer) else resolution,
+                             *RESOLUTION_RANGE, what="an integer number of cells per 1.5 flame lengths")
+    n = int(round(resolution * height / (RESOLUTION_FLAME_LENGTHS * flame_length)))
+    return max(RESOLUTION_RANGE[0], n)
+
+
 def _laminar(resolution, flame_length, flame_radius, soot, soot_peak, species, table, height, half_width,
              chemiluminescence=None):
     tab = load_flamelet_table(table)
     z_st = tab.z_stoichiometric
-    H = 1.5 * flame_length if height is None else float(height)
+    H = DEFAULT_HEIGHT_FLAME_LENGTHS * flame_length if height is None else float(height)
     hw = 4.0 * flame_radius if half_width is None else float(half_width)
     if not (H > 0 and hw > 0):
         raise ValidationError("laminar_diffusion_flame: height and half_width must be > 0 m")
     x0, beta = laminar_jet_parameters(flame_length, flame_radius, z_st)
     lo, hi = np.array([-hw, -hw, 0.0]), np.array([hw, hw, H])
-    shape, (xc, yc, zc) = near_cubic_grid(resolution, lo, hi)
+    shape, (xc, yc, zc) = near_cubic_grid(laminar_grid_cells(resolution, flame_length, max(H, 2.0 * hw)), lo, hi)
     r = np.hypot(xc[:, None, None], yc[None, :, None])
     Z = laminar_jet_mixture_fraction(r, zc[None, None, :], x0, beta)
     T, nd = _flamelet_fields(Z, tab, tuple(species), tab.pressure)
@@ -278,7 +302,7 @@ def seeded_flame(metal: str, resolution: int = 64, number_density_peak: float = 
     Parameters
     ----------
     metal : str, one of :data:`SEED_METALS`
-    resolution : int, cells along the longest axis
+    resolution : int, cells per 1.5 flame lengths (as :func:`laminar_diffusion_flame`)
     number_density_peak : float, peak total gas-phase metal number density [m^-3]; realistic flame-photometry
         seeding is 1e16 .. 1e19 (see docs/flames.md for the estimate); must be > 0
     soot : bool, default False (a clean, blue base so the atomic emission dominates)

@@ -9,6 +9,7 @@ from flamespec import constants as C
 from flamespec.errors import OutOfRangeError, UnknownSpeciesError, ValidationError
 from flamespec.render import flames as F
 from flamespec.render.volume import Volume
+from flamespec.render.laminar_flames import DEFAULT_HEIGHT_FLAME_LENGTHS
 from flamespec.render.seeding import element_total
 
 RES = 24  # small grids keep the tests fast
@@ -115,15 +116,42 @@ def test_candle_temperature_bounds(candle, table):
 
 
 def test_candle_geometry_and_resolution():
+    """``resolution`` N sets the voxel size, 1.5 L_f / N (what it was when the box was 1.5 L_f tall): the taller
+    default box gets more cells, not coarser ones."""
+    L = 0.05
     for res in (12, 20, 33):
         v = F.laminar_diffusion_flame(res, soot=False)
-        assert max(v.shape) == res and v.shape[2] == res  # z (vertical) is the longest axis
+        assert v.shape[2] == max(v.shape) == round(res * 2.5 / 1.5)  # z (vertical) is the longest axis
+        assert v.spacing[2] == pytest.approx(1.5 * L / res, rel=0.02)
         np.testing.assert_allclose(v.spacing, v.spacing[2], rtol=0.1)  # near-cubic voxels
         assert v.soot_volume_fraction is None
     v = F.laminar_diffusion_flame(12, flame_length=0.04)
-    assert v.bounds_max[2] == pytest.approx(1.5 * 0.04)
+    assert v.spacing[2] == pytest.approx(1.5 * 0.04 / 12, rel=0.02)
+    assert v.bounds_max[2] == pytest.approx(DEFAULT_HEIGHT_FLAME_LENGTHS * 0.04)
+    v = F.laminar_diffusion_flame(12, height=0.075)              # an explicit height: the same voxel size
+    assert v.shape[2] == 12 and v.bounds_max[2] == pytest.approx(0.075)
     with pytest.raises(ValidationError, match="resolution"):
         F.laminar_diffusion_flame(1)
+
+
+# NIST ASD energies of the resonance lines' upper levels [cm^-1]: Li 2p 2P3/2, Na 3p 2P3/2, K 4p 2P3/2
+_UPPER_LEVEL_CM = {"Li": 14903.66, "Na": 16973.366, "K": 13042.876}
+
+
+@pytest.mark.parametrize("metal", sorted(_UPPER_LEVEL_CM))
+def test_laminar_top_face_not_cut(metal):
+    """The default box holds the visible emission: the hot plume above the tip (Z_c ~ x0 / x) has cooled enough at
+    the top face that the resonance line's upper-level density n_atom exp(-E_u / kT) is below 1e-4 of its peak
+    (1.6e-2 for Na in the old 1.5 L_f box, whose top face showed as a flat cut 72/255 bright; 3.8e-4 at 2 L_f,
+    still 6/255; benchmarks/results/laminar_height.md), and the top face is far cooler than the flame."""
+    v = F.seeded_flame(metal, RES)
+    T = v.temperature
+    u = v.number_density[metal] * np.exp(-C.h * C.c * 100.0 * _UPPER_LEVEL_CM[metal] / (C.k * T))
+    assert u[..., -1].max() < 1e-4 * u.max()
+    assert T[..., -1].max() < 1450.0 < 1900.0 < T.max()
+    old = F.seeded_flame(metal, RES, height=1.5 * 0.05)        # the old box: its top face cut the emission
+    u_old = old.number_density[metal] * np.exp(-C.h * C.c * 100.0 * _UPPER_LEVEL_CM[metal] / (C.k * old.temperature))
+    assert u_old[..., -1].max() > 1e-3 * u_old.max()
 
 
 def test_candle_species_and_soot(candle, table):
@@ -238,7 +266,7 @@ def test_registry():
     for name, fn in F.EXAMPLES.items():
         assert isinstance(ex[name], str) and ex[name]
     v = F.EXAMPLES["sr-flame"](resolution=12)
-    assert isinstance(v, Volume) and max(v.shape) == 12 and "Sr" in v.species
+    assert isinstance(v, Volume) and max(v.shape) == 20 and "Sr" in v.species   # 12 cells per 1.5 L_f
 
 
 def test_flames_round_trip(tmp_path):
