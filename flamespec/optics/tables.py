@@ -309,13 +309,14 @@ def _scene_model(name: str, window, options: SpectralOptions):
         model, kind = band_species(name), "band"
         lam = model.lines.wavelength
     elif cat.entry(name).kind == "molecule":
-        model, kind = bundled.species_model(name), "molecule"
+        model, kind = None, "molecule"     # built below, once its lines are known to reach the window
         lam = cat.load_lines(name).wavelength
     else:
         return bundled.species_model(name), cat.entry(name).kind, None
     if not np.any((lam >= window[0]) & (lam <= window[1])):
         return None, None, (f"no lines in {rng} (bundled lines {lam.min() * 1e9:.0f}-{lam.max() * 1e9:.0f} nm)")
-    return model, kind, None
+    # a HITRAN molecule's model reads every isotopologue's TIPS table (~0.1 s each for H2O, CO2): only when needed
+    return (bundled.species_model(name) if model is None else model), kind, None
 
 
 def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
@@ -352,7 +353,7 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
     T = np.asarray(temperature, dtype=float)
     fields: dict[str, np.ndarray] = {}
     skipped: dict[str, str] = {}
-    Tpos = T[T > 0]
+    saha = None                 # what every element's Saha split shares, computed for the first one
     for key, n in number_density.items():
         n = np.broadcast_to(np.asarray(n, dtype=float), T.shape)
         if not np.any(n > 0):
@@ -373,9 +374,13 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
         if sp is None:
             skipped[key] = f"no line list of {neutral}"
             continue
-        Tn = temperature_nodes(max(float(Tpos.min()), 1.0) if Tpos.size else 1.0, float(T.max()), n_temperatures)
-        Zn = np.interp(1.0 / np.maximum(T, 1e-300), 1.0 / Tn[::-1], sp.partition(Tn)[::-1])
-        Zi = np.interp(1.0 / np.maximum(T, 1e-300), 1.0 / Tn[::-1], np.asarray(sp.ion_partition(Tn))[::-1])
+        if saha is None:
+            Tpos = T[T > 0] if T.ndim == 0 or float(T.min()) <= 0 else T     # T.min() of T > 0 is Tpos.min()
+            Tn = temperature_nodes(max(float(Tpos.min()), 1.0) if Tpos.size else 1.0, float(T.max()), n_temperatures)
+            saha = (Tn, 1.0 / np.maximum(T, 1e-300), 1.0 / Tn[::-1])
+        Tn, inv_T, inv_Tn = saha
+        Zn = np.interp(inv_T, inv_Tn, sp.partition(Tn)[::-1])
+        Zi = np.interp(inv_T, inv_Tn, np.asarray(sp.ion_partition(Tn))[::-1])
         state = ionization_equilibrium(T, n, Zn, Zi, sp.ionization_energy, electron_density_background)
         fields[neutral] = n * state.neutral_fraction
         if ion in stages:

@@ -47,14 +47,18 @@ def build_medium(volume, mode: str = "spectral", options: SpectralOptions = Spec
         raise ValidationError("the volume has cells at T <= 0 K; the renderer's tables need T > 0 K everywhere "
                               "(set empty cold cells to ambient temperature)")
     extent = np.asarray(volume.bounds_max) - np.asarray(volume.bounds_min)
-    pressure = float(np.mean(volume.pressure))
+    pressure = volume.uniform_pressure
+    pressure = float(np.mean(volume.pressure)) if pressure is None else pressure
     spectra = scene_spectra(fields, T_lo, float(T.max()), pressure, float(np.linalg.norm(extent)), options)
     skipped = {**skipped, **spectra.skipped}
     spectra = SceneSpectra(spectra.grid, spectra.temperature, spectra.names, spectra.kappa, spectra.emission,
                            spectra.cmf, skipped, spectra.report, spectra.seconds)
     shape = tuple(T.shape)
-    weights = np.stack([fields[n] for n in spectra.names]) if spectra.names else np.zeros((0,) + shape)
-    weights.flags.writeable = False  # ours alone: Medium shares it instead of copying
+    if len(spectra.names) == 1 and not fields[spectra.names[0]].flags.writeable:
+        weights = fields[spectra.names[0]][None]      # the volume's own read-only field (e.g. soot): no copy
+    else:
+        weights = np.stack([fields[n] for n in spectra.names]) if spectra.names else np.zeros((0,) + shape)
+        weights.flags.writeable = False  # ours alone: Medium shares it instead of copying
     grid = GridSpec(volume.bounds_min, volume.bounds_max, shape)
     tables = medium_tables(spectra, mode)
     if tables.n_absorbers == 0:

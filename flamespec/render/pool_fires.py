@@ -134,10 +134,12 @@ def fractal_noise(shape, spacing, integral_scale, seed: int = 0, exponent: float
         return f
     spec = _noise_spectrum(shape, spacing, integral_scale, seed, exponent, shift)
     f = sfft.irfftn(spec, s=shape, axes=(0, 1, 2), workers=_FFT_WORKERS, overwrite_x=True)
+    del spec                # its memory takes std's temporary
     sd = f.std()
     if sd > 0:
         f /= sd
     return f
+
 
 
 def _evaluate_spectrum(spec, fine, shape) -> np.ndarray:
@@ -165,22 +167,27 @@ def _noise_spectrum(shape, spacing, integral_scale, seed, exponent, shift) -> np
     """Half spectrum (``rfftn`` layout) of the filtered white noise of :func:`fractal_noise`."""
     rng = np.random.default_rng(seed)
     w = rng.standard_normal(shape)
+    spec = sfft.rfftn(w, workers=_FFT_WORKERS)
+    del w
     ks = [2.0 * np.pi * np.fft.fftfreq(n, d) for n, d in zip(shape[:2], spacing[:2])]
     kz = 2.0 * np.pi * np.fft.rfftfreq(shape[2], spacing[2])
     k0 = 2.0 * np.pi / integral_scale
-    # amplitude (k^2 + k0^2)^(-exponent/2), built in place on the half spectrum (scipy.fft: pocketfft, in place
-    # where it can; same field as numpy.fft to ~1e-15)
-    amp = (ks[0][:, None, None] ** 2 + ks[1][None, :, None] ** 2) + kz[None, None, :] ** 2
-    amp += k0 * k0
-    np.power(amp, -0.5 * exponent, out=amp)
-    amp.flat[0] = 0.0  # zero mean
-    spec = sfft.rfftn(w, workers=_FFT_WORKERS)
-    del w
-    spec *= amp
-    del amp
-    if shift is not None:
-        s = np.asarray(shift, dtype=float)
-        spec *= np.exp(-1j * (ks[0][:, None, None] * s[0] + ks[1][None, :, None] * s[1] + kz[None, None, :] * s[2]))
+    # amplitude (k^2 + k0^2)^(-exponent/2) on the half spectrum (scipy.fft: pocketfft; same field as numpy.fft to
+    # ~1e-15), built and applied one kx plane at a time: the same operations in the same order as on the whole
+    # array, so the same numbers, without a full-size amplitude (and phase) array
+    kx2 = ks[0] ** 2
+    ky2 = ks[1][:, None] ** 2
+    kz2 = kz[None, :] ** 2
+    s = None if shift is None else np.asarray(shift, dtype=float)
+    for i in range(shape[0]):
+        amp = (kx2[i] + ky2) + kz2
+        amp += k0 * k0
+        np.power(amp, -0.5 * exponent, out=amp)
+        if i == 0:
+            amp.flat[0] = 0.0  # zero mean
+        spec[i] *= amp
+        if s is not None:
+            spec[i] *= np.exp(-1j * (ks[0][i] * s[0] + ks[1][:, None] * s[1] + kz[None, :] * s[2]))
     return spec
 
 
@@ -251,39 +258,48 @@ def pool_fire(resolution: int = 64, *, diameter: float = 0.3, heat_release_rate:
     bH = heskestad_plume_half_width(zc, diameter, Q, dT0, ambient_temperature)
     b = np.hypot(bH, 0.5 * diameter * np.maximum(0.0, 1.0 - zc / L))                        # (nz,)
     r2 = xc[:, None, None] ** 2 + yc[None, :, None] ** 2
-    # the fields below are computed in place (the same operations in the same order as the formulas say, so the
-    # same numbers; at 256^3 each temporary is 62 MB, and allocating it costs more than the arithmetic)
-    dT = -np.log(2.0) * r2 / (b[None, None, :] ** 2)
-    np.exp(dT, out=dT)
-    dT *= dT0[None, None, :]
+    N = None
     if turbulence_intensity > 0:
         spacing = (hi - lo) / np.asarray(shape)
         fine = None if noise_resolution is None else near_cubic_grid(noise_resolution, lo, hi)[0]
         N = fractal_noise(shape, spacing, integral_scale=diameter, seed=seed, shift=noise_shift_m,
                           synthesis_shape=fine)
-        np.tanh(N, out=N)
-        N *= turbulence_intensity
-        N += 1.0
-        dT *= N
-        del N
-    T = ambient_temperature + dT
+    # The fields are built one x-plane at a time into the Volume's own arrays (the noise's array becomes T): the
+    # same operations in the same order as on whole arrays, so the same numbers, without whole-array temporaries
+    # (at 256^3 each is 62 MB, and fresh memory costs more than the arithmetic on it).
     p = C.atm
     x_co2, x_h2o = _fuel_stoichiometric_products(*fuel_formula)
-    f = dT / ((1.0 - radiative_fraction) * (adiabatic_temperature - ambient_temperature))
-    np.clip(f, 0.0, 1.0, out=f)
-    n_tot = C.k * T
-    np.divide(p, n_tot, out=n_tot)
-    h2o = x_h2o * f
-    h2o *= n_tot
-    f *= x_co2
-    f *= n_tot
-    nd = {"H2O": h2o, "CO2": f}
-    del n_tot
+    dilution = (1.0 - radiative_fraction) * (adiabatic_temperature - ambient_temperature)
     dTc = mccaffrey_centreline_temperature_rise(0.0, Q, ambient_temperature)
-    fv = dT / dTc
-    np.clip(fv, 0.0, 1.0, out=fv)
-    np.square(fv, out=fv)
-    fv *= soot_peak
+    g = -np.log(2.0) * r2                                                                   # (nx, ny, 1)
+    b2 = b ** 2
+    T = np.empty(shape) if N is None else N
+    h2o, co2, fv = np.empty(shape), np.empty(shape), np.empty(shape)
+    for i in range(shape[0]):
+        dT = g[i] / b2                              # dT = dT_0 exp(-ln 2 r^2 / b^2) (1 + a tanh N)
+        np.exp(dT, out=dT)
+        dT *= dT0
+        if N is not None:
+            n = N[i]
+            np.tanh(n, out=n)
+            n *= turbulence_intensity
+            n += 1.0
+            dT *= n
+        np.add(ambient_temperature, dT, out=T[i])
+        f = dT / dilution                           # products: X_k = X_k,st clip(dT / dilution, 0, 1)
+        np.clip(f, 0.0, 1.0, out=f)
+        n_tot = C.k * T[i]
+        np.divide(p, n_tot, out=n_tot)
+        np.multiply(x_h2o, f, out=h2o[i])
+        h2o[i] *= n_tot
+        np.multiply(f, x_co2, out=co2[i])
+        co2[i] *= n_tot
+        s = fv[i]                                   # soot: f_v = soot_peak clip(dT / dT_c, 0, 1)^2
+        np.divide(dT, dTc, out=s)
+        np.clip(s, 0.0, 1.0, out=s)
+        np.square(s, out=s)
+        s *= soot_peak
+    nd = {"H2O": h2o, "CO2": co2}
     meta = {
         "name": "pool_fire",
         "model": (f"n-heptane-like pool fire D={diameter} m, Q={Q / 1e3:.4g} kW, L={L:.3g} m; McCaffrey mean "
@@ -292,4 +308,6 @@ def pool_fire(resolution: int = 64, *, diameter: float = 0.3, heat_release_rate:
         "sources": "McCaffrey 1979 NBSIR 79-1910; Heskestad 1983, 1984 Fire Safety J.; Babrauskas 1983 Fire Technol.",
         "heat_release_rate_W": repr(float(Q)), "flame_height_m": repr(float(L)),
     }
+    for a in (T, h2o, co2, fv):
+        a.flags.writeable = False       # ours alone: the Volume shares them instead of copying 4 x 62 MB at 256^3
     return Volume(lo, hi, T, p, nd, fv, meta)

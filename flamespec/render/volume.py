@@ -60,11 +60,27 @@ __all__ = ["Volume", "ELEMENT_SYMBOLS", "is_valid_species_name", "load_volume", 
 is_valid_species_name = is_species_key
 
 
+def _is_frozen(a) -> bool:
+    """True for an ndarray that nothing can write through: read-only, and so is every array it views (a read-only
+    view of a writeable array is not: its owner could still change it)."""
+    while isinstance(a, np.ndarray):
+        if a.flags.writeable:
+            return False
+        a = a.base
+    return a is None
+
+
 def _as_field(name: str, value, shape: tuple[int, ...] | None) -> np.ndarray:
-    try:
-        a = readonly(value, np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ValidationError(f"Volume field {name!r}: not a numeric array ({exc})") from None
+    """``value`` as a read-only C-contiguous float64 array: shared when it already is one that nothing can write
+    through (a built-in flame hands its fields over frozen: a 256^3 copy costs ~30 ms and 62 MB), else a copy."""
+    if (isinstance(value, np.ndarray) and value.dtype == np.float64 and value.flags.c_contiguous
+            and _is_frozen(value)):
+        a = value
+    else:
+        try:
+            a = readonly(value, np.float64)
+        except (TypeError, ValueError) as exc:
+            raise ValidationError(f"Volume field {name!r}: not a numeric array ({exc})") from None
     if shape is not None and a.shape != shape:
         raise ValidationError(f"Volume field {name!r}: shape {a.shape} does not match the grid {shape}")
     return a
@@ -81,6 +97,26 @@ def _check_bound(name: str, a: np.ndarray, bad: np.ndarray, what: str) -> None:
     if bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0])
         raise ValidationError(f"Volume field {name!r}: value {a[idx].item()!r} at index {idx}; expected {what}")
+
+
+def _check_range(name: str, a: np.ndarray, lo: float, hi: float | None, lo_open: bool, what: str) -> None:
+    """Finite and within ``[lo, hi]`` (``(lo, hi]`` when ``lo_open``; no upper bound when ``hi`` is None).
+
+    One pass for the common case: the field's min and max (NaN propagates through both) decide; only a field
+    that fails is searched again for its first bad index, with :func:`_check_finite` then :func:`_check_bound`
+    (the same messages as checking each voxel).  A zero-stride broadcast of a scalar is checked on that scalar.
+    """
+    v = a
+    if a.ndim and all(st == 0 for st in a.strides):
+        v = a.reshape(-1)[:1]
+    amin, amax = float(v.min()), float(v.max())
+    ok = np.isfinite(amin) and np.isfinite(amax) and (amin > lo if lo_open else amin >= lo) and \
+        (hi is None or amax <= hi)
+    if ok:
+        return
+    _check_finite(name, a)
+    low = ~(a > lo) if lo_open else a < lo
+    _check_bound(name, a, low if hi is None else low | (a > hi), what)
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,16 +165,14 @@ class Volume:
         if T.ndim != 3 or min(T.shape) < 1:
             raise ValidationError(f"Volume field 'temperature': expected a non-empty 3-D array, got shape {T.shape}")
         shape = T.shape
-        _check_finite("temperature", T)
-        _check_bound("temperature", T, T < 0.0, ">= 0 K")
+        _check_range("temperature", T, 0.0, None, False, ">= 0 K")
 
         p = np.asarray(self.pressure, dtype=np.float64) if np.ndim(self.pressure) == 0 else None
         if p is not None:
             p = np.broadcast_to(p, shape)          # a read-only zero-stride view
         else:
             p = _as_field("pressure", self.pressure, shape)
-        _check_finite("pressure", p)
-        _check_bound("pressure", p, ~(p > 0.0), "> 0 Pa")
+        _check_range("pressure", p, 0.0, None, True, "> 0 Pa")
 
         if not isinstance(self.number_density, Mapping):
             raise ValidationError("Volume field 'number_density': expected a mapping of species name -> array")
@@ -153,15 +187,13 @@ class Volume:
                 a = np.broadcast_to(np.asarray(val, dtype=np.float64), shape)   # read-only view
             else:
                 a = _as_field(fname, val, shape)
-            _check_finite(fname, a)
-            _check_bound(fname, a, a < 0.0, ">= 0 m^-3")
+            _check_range(fname, a, 0.0, None, False, ">= 0 m^-3")
             nd[key] = a
 
         fv = self.soot_volume_fraction
         if fv is not None:
             fv = _as_field("soot_volume_fraction", fv, shape)
-            _check_finite("soot_volume_fraction", fv)
-            _check_bound("soot_volume_fraction", fv, (fv < 0.0) | (fv > 1.0), "0 <= f_v <= 1")
+            _check_range("soot_volume_fraction", fv, 0.0, 1.0, False, "0 <= f_v <= 1")
 
         if not isinstance(self.metadata, Mapping):
             raise ValidationError("Volume field 'metadata': expected a mapping of str -> str")
@@ -199,7 +231,7 @@ class Volume:
     @property
     def species(self) -> tuple[str, ...]:
         """Names of the species with a nonzero number density somewhere."""
-        return tuple(k for k, v in self.number_density.items() if np.any(v > 0.0))
+        return tuple(k for k, v in self.number_density.items() if _nonzero(v))
 
     @property
     def uniform_pressure(self) -> float | None:
@@ -245,14 +277,24 @@ class Volume:
             fname = f"mole_fractions[{key!r}]"
             _check_finite(fname, X)
             _check_bound(fname, X, (X < 0.0) | (X > 1.0), "0 <= X <= 1")
-            nd[key] = np.broadcast_to(X * p / (C.k * T), T.shape)
+            n = X * p / (C.k * T)
+            n.flags.writeable = False          # ours alone: the Volume shares it instead of copying
+            nd[key] = np.broadcast_to(n, T.shape)
         return cls(bounds_min, bounds_max, T, p, nd, soot_volume_fraction,
                    metadata or {})
 
     def drop_empty(self) -> "Volume":
-        """A copy without the species whose number density is zero everywhere."""
-        keep = {k: v for k, v in self.number_density.items() if np.any(v > 0.0)}
-        return self._replace(number_density=keep)
+        """This volume without the species whose number density is zero everywhere (itself when there are none).
+
+        The fields kept are this volume's own, already validated: they are not checked or copied again."""
+        keep = {k: v for k, v in self.number_density.items() if _nonzero(v)}
+        if len(keep) == len(self.number_density):
+            return self
+        new = object.__new__(Volume)
+        for name in ("bounds_min", "bounds_max", "temperature", "pressure", "soot_volume_fraction", "metadata"):
+            object.__setattr__(new, name, getattr(self, name))
+        object.__setattr__(new, "number_density", MappingProxyType(keep))
+        return new
 
     def _replace(self, **changes) -> "Volume":
         kw = dict(bounds_min=self.bounds_min, bounds_max=self.bounds_max, temperature=self.temperature,
@@ -309,6 +351,11 @@ class Volume:
             return cls(**fields)
         except ValidationError as exc:
             raise ValidationError(f"{source}: {exc}") from exc
+
+
+def _nonzero(v: np.ndarray) -> bool:
+    """Some value of a validated (finite, >= 0) density field is > 0: its maximum (no boolean temporary)."""
+    return bool(v.reshape(-1)[:1].max() > 0.0) if all(st == 0 for st in v.strides) else bool(v.max() > 0.0)
 
 
 def near_cubic_grid(resolution: int, lo, hi):
