@@ -65,6 +65,7 @@ from flamespec.transport.majorant import COARSEN, build_majorant, coarsen_max
 from flamespec.transport.march_numpy import prepare_march, resolve_background
 from flamespec.transport.medium import Medium, source_function_bound
 from flamespec.transport.options import DEFAULT_STEP_FRACTION
+from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, locality_order
 from flamespec.transport.walk_numba import VECTOR_MIN_CHANNELS, walk_kernel
 
 __all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_bound", "termination_error_bound",
@@ -119,6 +120,10 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     is raised as ``KeyboardInterrupt`` (:class:`flamespec.transport.interrupt.deferred_interrupt`).  Each ray is
     marched alone, so the result does not depend on the chunking (bit for bit).
 
+    From :data:`flamespec.transport.ray_order.LOCALITY_MIN_RAYS` rays on, the kernel visits them in the order of
+    :func:`flamespec.transport.ray_order.locality_order` (neighbours in the fields' memory order: fewer cache
+    misses), writing each ray's result at its own index -- again bit for bit the result of the given order.
+
     Returns ``(radiance, transmittance, extra)``: (N, nC), (N, nC) and (N, n_extra) (the stepper's record:
     skipped length, or exit point and direction)."""
     n = o.shape[0]
@@ -131,13 +136,14 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
         size = chunk_rays(nC) if chunk is None else max(1, int(chunk))
+        if n >= LOCALITY_MIN_RAYS:
+            order = locality_order(rays[0], rays[1], rays[2], rays[3], med[0], med[1], med[2].shape[:3])
+        else:
+            order = np.arange(n, dtype=np.int64)
         with deferred_interrupt() as stop, (numba.parallel_chunksize(1) if parallel else contextlib.nullcontext()):
             # parallel: blocks of RAY_BLOCK rays handed out dynamically (load balance)
             for s in range(0, n, size):
-                e = min(s + size, n)
-                o_, d_, a_, b_, u_ = (r[s:e] for r in rays)
-                kern(o_, d_, a_, b_, u_, float(ds), bg, med, step, op, RAY_BLOCK, out_L[s:e], out_T[s:e],
-                     out_x[s:e])
+                kern(*rays, float(ds), bg, med, step, op, RAY_BLOCK, order[s:s + size], out_L, out_T, out_x)
                 stop.check()
     return out_L, out_T, out_x
 

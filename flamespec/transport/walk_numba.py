@@ -58,28 +58,32 @@ def _unbound(*args):
 _step_start = _step_next = _step_finish = _op_start = _op_segment = _op_finish = _unbound
 
 
-def _walk(o, d, t0, t1, u, ds, bg, med, step, op, ray_block, out_L, out_T, out_x):
-    """March every ray: blocks of ``ray_block`` neighbouring rays (cache locality) per work item."""
-    n_blocks = (o.shape[0] + ray_block - 1) // ray_block
+def _walk(o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x):
+    """March the rays ``order[:]`` (indices into the ray and output arrays): blocks of ``ray_block`` neighbours
+    in that order (cache locality, :func:`flamespec.transport.ray_order.locality_order`) per work item."""
+    n_blocks = (order.shape[0] + ray_block - 1) // ray_block
     F = med[2]
     n_channels = out_L.shape[1]
     for rb in prange(n_blocks):
         cc, wa, kap, jj = _scratch(F, n_channels)
-        _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, out_L, out_T, out_x, cc, wa, kap, jj)
+        _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap,
+                    jj)
 
 
-def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, out_L, out_T, out_x, cc, wa, kap, jj):
-    """The walk of the rays of block ``rb``: the stepper's segments handed to the per-segment operation.
+def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap, jj):
+    """The walk of the rays ``order[rb ray_block : (rb + 1) ray_block]``: the stepper's segments handed to the
+    per-segment operation.
 
     ``cc, wa, kap, jj`` are the thread's scratch arrays (:func:`_scratch`).  ``step`` has 8 arrays,
     3 integers and 2 floats (the stepper names them), ``op`` is ``(sigma_s, weight, has_sigma, has_weight,
     emission, t_min)``.  (Its own function, so the parallel loop around it sees one call: numba's parfor
     analysis never meets the stepper's and operation's tuples; see ``_BLOCK``.)"""
-    n_rays = o.shape[0]
+    n_rays = order.shape[0]
     lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab = med
     s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
     sig, W, has_sig, has_w, emission, t_min = op
-    for r in range(rb * ray_block, min((rb + 1) * ray_block, n_rays)):
+    for q in range(rb * ray_block, min((rb + 1) * ray_block, n_rays)):
+        r = order[q]
         L = out_L[r]
         Tc = out_T[r]
         acc = _op_start(L, Tc)
