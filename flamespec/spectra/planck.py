@@ -68,6 +68,7 @@ _GL_TIERS = tuple((dx_max, *np.polynomial.legendre.leggauss(order)) for dx_max, 
 _GL_MAX_DX = 2.0
 #: above this x the integrand is evaluated through logarithms (exp(-x) would be denormal near x = 708)
 _X_LOG = 600.0
+_CHUNK = 1 << 18
 
 
 def _gl_average(x_mid, h, log_pref, t, w):
@@ -203,6 +204,41 @@ def _log_integral_x3_over_expm1(xa: np.ndarray, xb: np.ndarray) -> np.ndarray:
     return out
 
 
+def _band_average_flat(lo_b, hi_b, T_b, nx_b, n2_b) -> np.ndarray:
+    """planck_radiance_band on flat, broadcast arrays (one chunk)."""
+    out = np.zeros(lo_b.shape)
+    hot = T_b > 0
+    if np.any(hot):
+        lo_h, hi_h, T_h, nx_h, n2_h = lo_b[hot], hi_b[hot], T_b[hot], nx_b[hot], n2_b[hot]
+        a = C.c2 / (nx_h * T_h)  # x = a / lambda  [m]
+        dx = a * ((hi_h - lo_h) / (lo_h * hi_h))
+        x_mid = a * ((lo_h + hi_h) / (2.0 * lo_h * hi_h))
+        res = np.empty_like(lo_h)
+        narrow = dx <= _GL_MAX_DX
+        if np.any(narrow):
+            # avg = C1 n^2 T^4 / C2^4 * h * sum_i w_i f(x_i) / (hi - lo) = pref * sum_i w_i f(x_i),
+            # pref = C1 n^2 T^3 / (2 n_x C2^3 lo hi)
+            log_pref = (np.log(C.c1L * n2_h / (2.0 * nx_h)) - np.log(lo_h) - np.log(hi_h)
+                        + 3.0 * np.log(T_h / C.c2))
+            lower = 0.0
+            for dx_max, t, w in _GL_TIERS:
+                sel = narrow & (dx > lower) & (dx <= dx_max) if lower > 0 else narrow & (dx <= dx_max)
+                if np.any(sel):
+                    res[sel] = _gl_average(x_mid[sel], 0.5 * dx[sel], log_pref[sel], t, w)
+                lower = dx_max
+        wide = ~narrow
+        if np.any(wide):
+            xa = a[wide] / hi_h[wide]
+            xb = a[wide] / lo_h[wide]
+            log_int = _log_integral_x3_over_expm1(xa, xb)
+            Tw = T_h[wide]
+            with np.errstate(under="ignore"):
+                res[wide] = np.exp(np.log(C.c1L * n2_h[wide]) + 4.0 * np.log(Tw / C.c2) + log_int
+                                   - np.log(hi_h[wide] - lo_h[wide]))
+        out[hot] = res
+    return out
+
+
 def planck_radiance_band(edges, T, n=1.0, wavelength_kind: str = "medium") -> np.ndarray:
     """Exact average of the Planck spectral radiance over each wavelength bin.
 
@@ -255,36 +291,12 @@ def planck_radiance_band(edges, T, n=1.0, wavelength_kind: str = "medium") -> np
     T_b = np.broadcast_to(T, shape).ravel()
     nx_b = np.broadcast_to(n_x, shape).ravel()
     n2_b = np.broadcast_to(n2, shape).ravel()
-    out = np.zeros(lo_b.shape)
-    hot = T_b > 0
-    if np.any(hot):
-        lo_h, hi_h, T_h, nx_h, n2_h = lo_b[hot], hi_b[hot], T_b[hot], nx_b[hot], n2_b[hot]
-        a = C.c2 / (nx_h * T_h)  # x = a / lambda  [m]
-        dx = a * ((hi_h - lo_h) / (lo_h * hi_h))
-        x_mid = a * ((lo_h + hi_h) / (2.0 * lo_h * hi_h))
-        res = np.empty_like(lo_h)
-        narrow = dx <= _GL_MAX_DX
-        if np.any(narrow):
-            # avg = C1 n^2 T^4 / C2^4 * h * sum_i w_i f(x_i) / (hi - lo) = pref * sum_i w_i f(x_i),
-            # pref = C1 n^2 T^3 / (2 n_x C2^3 lo hi)
-            log_pref = (np.log(C.c1L * n2_h / (2.0 * nx_h)) - np.log(lo_h) - np.log(hi_h)
-                        + 3.0 * np.log(T_h / C.c2))
-            lower = 0.0
-            for dx_max, t, w in _GL_TIERS:
-                sel = narrow & (dx > lower) & (dx <= dx_max) if lower > 0 else narrow & (dx <= dx_max)
-                if np.any(sel):
-                    res[sel] = _gl_average(x_mid[sel], 0.5 * dx[sel], log_pref[sel], t, w)
-                lower = dx_max
-        wide = ~narrow
-        if np.any(wide):
-            xa = a[wide] / hi_h[wide]
-            xb = a[wide] / lo_h[wide]
-            log_int = _log_integral_x3_over_expm1(xa, xb)
-            Tw = T_h[wide]
-            with np.errstate(under="ignore"):
-                res[wide] = np.exp(np.log(C.c1L * n2_h[wide]) + 4.0 * np.log(Tw / C.c2) + log_int
-                                   - np.log(hi_h[wide] - lo_h[wide]))
-        out[hot] = res
+    # in chunks of 2^18 elements: the dozen temporaries per element stay in cache (a refined grid of 3e4 bins
+    # at 1024 temperatures is 3e7 elements, 250 MB per temporary)
+    out = np.empty(lo_b.shape)
+    for i in range(0, out.size, _CHUNK):
+        sl = slice(i, i + _CHUNK)
+        out[sl] = _band_average_flat(lo_b[sl], hi_b[sl], T_b[sl], nx_b[sl], n2_b[sl])
     return out.reshape(shape)
 
 
