@@ -53,8 +53,8 @@ def register(sub) -> None:
                    help="seeded flames of these metals side by side (the paper's Fig. 5), common adaptation")
     p.add_argument("-o", "--output", metavar="EXR", help="OpenEXR output (linear XYZ, float32)")
     p.add_argument("--png", metavar="PNG", help="PNG output (display sRGB)")
-    p.add_argument("--resolution", type=int, metavar="N", help="grid cells along the longest axis (built-in flames, "
-                   "default 64)")
+    p.add_argument("--resolution", type=int, metavar="N", help="grid cells along the longest axis (built-in flames; "
+                   "default 128 for the pool fires, 64 for the laminar flames: their measured grid error)")
     p.add_argument("--width", type=int, help="image width in pixels (default 256)")
     p.add_argument("--height", type=int, help="image height in pixels (default 256)")
     p.add_argument("--mode", choices=["spectral", "xyz"], help="fully spectral (default) or the paper's XYZ mode")

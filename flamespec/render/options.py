@@ -23,6 +23,7 @@ from flamespec import units
 from flamespec.errors import OptionError, ValidationError
 from flamespec.optics.tables import WAVELENGTH_LIMITS, SpectralOptions
 from flamespec.render.camera import camera_frame
+from flamespec.render.example_resolution import example_resolution
 from flamespec.transport.options import MarchOptions
 from flamespec.validate import (
     require_bool,
@@ -58,15 +59,20 @@ _MARCH = MarchOptions()
 
 @dataclass(frozen=True)
 class VolumeSpec:
-    """Where the volume comes from: a built-in flame (``example``, with ``resolution``) or a ``file``."""
+    """Where the volume comes from: a built-in flame (``example``, with ``resolution``) or a ``file``.
+
+    ``resolution`` None takes the example's default (:func:`flamespec.render.example_resolution.example_resolution`:
+    128 for the pool fires, 64 for the laminar flames), chosen from each flame's measured grid error."""
 
     example: str | None = None
     file: str | None = None
-    resolution: int = 64
+    resolution: int | None = None
 
     def __post_init__(self):
         if (self.example is None) == (self.file is None):
             raise ValidationError("give exactly one of a built-in flame (example) or a volume file")
+        if self.resolution is None:
+            object.__setattr__(self, "resolution", example_resolution(self.example))
         object.__setattr__(self, "resolution", require_int("resolution", self.resolution, *RESOLUTION_RANGE,
                                                            what="an integer number of cells along the longest axis"))
 

@@ -124,3 +124,15 @@ def test_a_soot_only_scene_cites_no_line_databases():
                         progress=False)
     assert "Dalzell & Sarofim 1969" in res.references and "P&P 2006" in res.references
     assert not {"NIST ASD", "HITRAN2020", "TIPS 2017"} & set(res.references)
+
+
+def test_example_default_resolution_from_its_grid_error():
+    """The pool fires default to 128 cells (grid error 37 % -> 11 % rel L2 from 64 to 128, docs/benchmarks.md §2),
+    the laminar flames to 64; a given resolution always wins, and a volume file gets the fallback (unused)."""
+    from flamespec.render.example_resolution import example_resolution
+
+    assert VolumeSpec(example="pool-fire").resolution == 128
+    assert VolumeSpec(example="bonfire-crosswind").resolution == 128
+    assert VolumeSpec(example="na-flame").resolution == 64 == example_resolution("candle")
+    assert VolumeSpec(example="pool-fire", resolution=40).resolution == 40
+    assert VolumeSpec(file="flame.nc").resolution == 64
