@@ -163,6 +163,11 @@ _REFS = (
               "for Monte Carlo rendering", "SIGGRAPH 95, 419-428", "10.1145/218380.218498"),
     Reference("Amanatides & Woo 1987", "Amanatides, J., Woo, A.", 1987, "A fast voxel traversal algorithm for ray "
               "tracing", "Eurographics 87, 3-10", "10.2312/egtp.19871000"),
+    Reference("Vorba et al. 2014", "Vorba, J., Karlik, O., Sik, M., Ritschel, T., Krivanek, J.", 2014, "On-line "
+              "learning of parametric mixture models for light transport simulation", "ACM TOG 33(4), 101",
+              "10.1145/2601097.2601203"),
+    Reference("Mueller et al. 2017", "Mueller, T., Gross, M., Novak, J.", 2017, "Practical path guiding for "
+              "efficient light-transport simulation", "Computer Graphics Forum 36(4), 91-100", "10.1111/cgf.13227"),
     Reference("Harris 1978", "Harris, F. J.", 1978, "On the use of windows for harmonic analysis with the discrete "
               "Fourier transform", "Proc. IEEE 66, 51-83", "10.1109/PROC.1978.10837"),
     Reference("colour-science", "Mansencal, T. et al.", 2024, "Colour: colour science for Python",

@@ -264,6 +264,8 @@ class PathTracer:
     backend: str = DEFAULT_BACKEND
     scatter_samples: int = 1
     estimator: str = "mis"
+    indirect_light_samples: int | None = None
+    guide: object = None
 
     def __post_init__(self):
         object.__setattr__(self, "_bg", resolve_background(self.background, self.medium.n_channels))
@@ -279,7 +281,8 @@ class PathTracer:
                 b = msh.bounds
                 if np.all(b[1] > lo) and np.all(b[0] < hi):
                     raise ValidationError(f"with refraction, mesh {msh.name!r} must lie outside the volume's box")
-        if self.light_samples < 1 or self.bounces < 0:
+        nLi = self.indirect_light_samples
+        if self.light_samples < 1 or self.bounces < 0 or (nLi is not None and nLi < 1):
             raise ValidationError("light_samples must be >= 1 and bounces >= 0")
         if self.estimator not in ESTIMATORS:
             raise ValidationError(f"unknown estimator {self.estimator!r}; expected one of {', '.join(ESTIMATORS)}")

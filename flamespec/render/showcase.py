@@ -13,7 +13,7 @@ cylinders / quads, procedural textures): nothing is downloaded.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -34,6 +34,7 @@ from flamespec.render.geometry import (
     transform_matrix,
     wood_texture,
 )
+from flamespec.render.guiding import train_guide
 from flamespec.render.options import RenderOptions
 from flamespec.render.pathtrace import PathTracer
 from flamespec.render.pixel_filter import pixel_sample_offsets
@@ -85,6 +86,9 @@ class ShowcaseScene:
         Factor on n - 1 (None: straight rays).
     light_samples, bounces : int
         Next-event samples per hit and indirect bounces.
+    guide : bool
+        Learn a direction guide for the BSDF rays in a pre-pass (:func:`~flamespec.render.guiding.train_guide`)
+        before rendering.
     step_fraction : float
         Camera-ray march step (fraction of the smallest voxel edge).
     description : str
@@ -101,6 +105,7 @@ class ShowcaseScene:
     step_fraction: float = DEFAULT_STEP_FRACTION
     description: str = ""
     extra: dict = field(default_factory=dict)
+    guide: bool = False
 
     def tracer(self, medium, *, backend: str = DEFAULT_BACKEND):
         """The :class:`~flamespec.render.pathtrace.PathTracer` of this scene for a given medium."""
@@ -113,6 +118,12 @@ class ShowcaseScene:
         return PathTracer(medium, scene, refraction=refr, light_samples=self.light_samples, bounces=self.bounces,
                           step_fraction=self.step_fraction, backend=backend)
 
+    def guided(self, tracer, *, seed: int = 0):
+        """``tracer`` with the BSDF-ray guide learned for this scene's camera (unchanged when ``guide`` is off)."""
+        if not self.guide:
+            return tracer
+        return replace(tracer, guide=train_guide(tracer, self.camera, seed=seed))
+
     def render(self, options: RenderOptions = RenderOptions(mode="xyz"), *, medium: Medium | None = None,
                threads: int | None = None, progress: bool = True) -> ShowcaseResult:
         """Path-trace the scene with ``options`` (mode, bins, back end, seed, pixel filter): ``spp`` stratified
@@ -124,7 +135,7 @@ class ShowcaseScene:
         spectra = None
         if medium is None:
             medium, spectra = build_medium(self.volume, options.mode, options.spectral)
-        pt = self.tracer(medium, backend=options.march.backend)
+        pt = self.guided(self.tracer(medium, backend=options.march.backend), seed=options.march.seed)
         offsets = pixel_sample_offsets(self.spp, self.camera.width * self.camera.height,
                                        np.random.default_rng([int(options.march.seed), 0x5EED]), options.pixel_filter)
         img = pt.render(self.camera, spp=self.spp, seed=options.march.seed, threads=threads, progress=progress,
@@ -151,8 +162,9 @@ def stick_behind_flame(resolution: int = 48, width: int = 160, height: int = 200
                           name="stick")
     cam = PinholeCamera(position=(0.0, -0.30, 0.045), look_at=(0.0, 0.0, 0.045), up=(0, 0, 1), fov_y_deg=24.0,
                         width=width, height=height)
+    # 32 light samples: the stick's lit pixels are few, camera rays dominate a pass (bench_showcase: 2 % in ~5 passes)
     return ShowcaseScene("stick_behind_flame", vol, cam, (stick,), spp=spp, refraction_exaggerate=exaggerate,
-                         light_samples=4, bounces=0,
+                         light_samples=32, bounces=0,
                          description="a wooden stick behind a candle flame, warped by the hot air (refraction "
                                      f"x{exaggerate:g}; Pegoraro & Parker 2006, Fig. 1 right)")
 
@@ -187,8 +199,9 @@ def pool_fire_floor(resolution: int = 48, width: int = 200, height: int = 150, s
     back = quad_mesh([-4.0, 2.5, 0.0], [8.0, 0, 0], [0, 0, 4.0], albedo=(0.5, 0.5, 0.5), name="back wall")
     cam = PinholeCamera(position=(0.0, -3.6, 1.3), look_at=(0.0, 0.0, 0.7), up=(0, 0, 1), fov_y_deg=45.0,
                         width=width, height=height)
+    # a learned guide for the BSDF ray: the wall's bounce light from the floor under the fire (bench_showcase)
     return ShowcaseScene("pool_fire_floor", vol, cam, (floor, back), spp=spp, refraction_exaggerate=None,
-                         light_samples=4, bounces=1,
+                         light_samples=4, bounces=1, guide=True,
                          description="a 0.3 m n-heptane pool fire lighting a floor and a wall, the only light "
                                      "(Pegoraro & Parker 2006, Fig. 1 middle)")
 
