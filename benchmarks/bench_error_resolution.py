@@ -134,30 +134,39 @@ def pool_fire_study(P: dict, log=print) -> dict:
     return out
 
 
-def examples_study(P: dict, log=print) -> dict:
-    """Each built-in example at its default resolution (64) against itself at ``example_ref`` (spectral, 80 bins,
-    step 1/2 voxel there and 1/4 voxel in the reference): the grid error of a default render."""
+def examples_study(P: dict, log=print, only=None) -> dict:
+    """Each built-in example at its default resolution (:func:`~flamespec.render.example_resolution.example_resolution`)
+    against itself on a finer grid (``example_ref``, or 2x the default where that is larger; spectral, 80 bins,
+    step 1/2 voxel there and 1/4 voxel in the reference): the grid error of a default render.  The crosswind fires
+    synthesise their turbulence on their own grid (no finer grid holds the same flame): left out, said so."""
     from bench_error import metrics
 
+    from flamespec.render.example_resolution import example_resolution
     from flamespec.render.flames import EXAMPLES
-    from flamespec.render.options import VolumeSpec
     from flamespec.render.pipeline import auto_camera
 
-    default = VolumeSpec(example="pool-fire").resolution if P is FULL else P["default_resolution"]
-    R = P["example_ref"]
-    rows = []
+    rows, skipped = [], {}
     for name, make in EXAMPLES.items():
-        kw = {"noise_resolution": default} if name == "pool-fire" else {}
-        vol = make(default)
+        if only is not None and name not in only:
+            continue
+        if name in ("heptane-pool-fire", "bonfire-crosswind"):
+            skipped[name] = "turbulence synthesised on the render's own grid: no finer grid holds the same flame"
+            continue
+        default = example_resolution(name) if P is FULL else P["default_resolution"]
+        R = max(P["example_ref"], 2 * default) if P is FULL else P["example_ref"]
+        kw = {}      # the registry's pool fire is one flame at every resolution (turbulence of the 64 grid)
+        t0 = time.perf_counter()
+        vol = make(default, **kw)
         ref_vol = make(R, **kw)
         cam = auto_camera(ref_vol, P["example_pixels"], P["example_pixels"])
         XYZ, tm = render_model(vol, cam, "spectral")
         ref, tm_ref = render_model(ref_vol, cam, "spectral", step_fraction=0.25)
-        rows.append({"example": name, "resolution": default, "shape": list(vol.shape), "ref_shape": list(ref_vol.shape),
-                     **tm, "ref_march_s": tm_ref["march_s"], **metrics(XYZ, ref)})
+        rows.append({"example": name, "resolution": default, "reference_resolution": R, "shape": list(vol.shape),
+                     "ref_shape": list(ref_vol.shape), **tm, "ref_march_s": tm_ref["march_s"],
+                     "wall_s": time.perf_counter() - t0, **metrics(XYZ, ref)})
         log(f"[resolution] {name:10s} res {default} vs {R}: rel L2 {rows[-1]['rel_L2']:.2e}, "
-            f"mean dE00 (flame px) {rows[-1]['dE00_mean_flame']:.2f}")
-    return {"default_resolution": default, "reference_resolution": R, "pixels": P["example_pixels"], "rows": rows}
+            f"mean dE00 (flame px) {rows[-1]['dE00_mean_flame']:.2f}, {rows[-1]['wall_s']:.0f} s")
+    return {"pixels": P["example_pixels"], "rows": rows, "skipped": skipped}
 
 
 def run(quick: bool = False, log=print) -> dict:
@@ -188,13 +197,61 @@ def markdown(res: dict) -> str:
                      f"{r['dE00_mean_flame']:.3f} | {r['dE00_max']:.2f} | {r['preprocess_s']:.2f} | "
                      f"{r['march_s']:.2f} |")
     ex = res["examples"]
-    lines += ["", f"Each built-in example at its default resolution {ex['default_resolution']} (spectral, 80 bins, step "
-              f"1/2 voxel) against the same flame at resolution {ex['reference_resolution']} (step 1/4 voxel), "
+    lines += ["", f"Each built-in example at its default resolution (`flamespec.render.example_resolution`; spectral, "
+              f"80 bins, step 1/2 voxel) against the same flame on a finer grid (step 1/4 voxel), "
               f"{ex['pixels']}x{ex['pixels']} pixels:", "",
-              "| example | grid | rel L2 (XYZ) | mean dE00 | mean dE00 (flame px) | max dE00 | march [s] |",
-              "|---|---|---|---|---|---|---|"]
+              "| example | default resolution (grid) | reference | rel L2 (XYZ) | mean dE00 | mean dE00 (flame px) | "
+              "max dE00 | channels | preprocess [s] | march [s] |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in ex["rows"]:
-        lines.append(f"| {r['example']} | {' x '.join(map(str, r['shape']))} | {r['rel_L2']:.2e} | {r['dE00_mean']:.3f} | "
-                     f"{r['dE00_mean_flame']:.3f} | {r['dE00_max']:.2f} | {r['march_s']:.2f} |")
+        lines.append(f"| {r['example']} | {r['resolution']} ({' x '.join(map(str, r['shape']))}) | "
+                     f"{r.get('reference_resolution', '')} | {r['rel_L2']:.2e} | {r['dE00_mean']:.3f} | "
+                     f"{r['dE00_mean_flame']:.3f} | {r['dE00_max']:.2f} | {r['channels']} | {r['preprocess_s']:.1f} | "
+                     f"{r['march_s']:.2f} |")
+    for name, why in ex.get("skipped", {}).items():
+        lines.append(f"\n{name}: not in this table ({why}).")
     lines.append("")
     return "\n".join(lines)
+
+
+def examples_markdown(ex: dict, header: str) -> str:
+    """The example table alone (benchmarks/results/example_resolution.md)."""
+    table = markdown({"pool_fire": {"ref_resolution": "", "pixels": "", "rows": []}, "examples": ex})
+    return header + "\n" + table[table.index("Each built-in example"):]
+
+
+def main(argv=None):
+    """``python benchmarks/bench_error_resolution.py [--examples NAME ...]``: the example table only, written to
+    benchmarks/results/example_resolution.{md,json} (merged by example name with the stored rows)."""
+    import argparse
+    import json
+    import os
+    import sys
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parent
+    sys.path.insert(0, str(here))
+    ap = argparse.ArgumentParser(description="grid error of each built-in example at its default resolution")
+    ap.add_argument("--examples", nargs="*", help="only these examples (default: all)")
+    a = ap.parse_args(argv)
+    out = here / "results" / "example_resolution.json"
+    stored = json.loads(out.read_text()) if out.exists() else {"pixels": FULL["example_pixels"], "rows": [],
+                                                               "skipped": {}}
+    up0 = os.popen("uptime").read().strip()
+    t = time.perf_counter()
+    ex = examples_study(FULL, only=a.examples)
+    new = {r["example"] for r in ex["rows"]}
+    ex["rows"] = [r for r in stored["rows"] if r["example"] not in new] + ex["rows"]
+    ex["skipped"] = {**stored.get("skipped", {}), **ex["skipped"]}
+    ex["uptime"] = {**stored.get("uptime", {}), **{n: [up0, os.popen("uptime").read().strip()] for n in new}}
+    out.write_text(json.dumps(ex, indent=1))
+    loads = "; ".join(f"{n}: {v[0].split('load average:')[-1].strip()}" for n, v in sorted(ex["uptime"].items()))
+    header = (f"# Grid error of each built-in example at its default resolution\n\n`python "
+              f"benchmarks/bench_error_resolution.py`, last run {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
+              f"({time.perf_counter() - t:.0f} s). Load average at the start of each example's run: {loads}.\n")
+    (here / "results" / "example_resolution.md").write_text(examples_markdown(ex, header))
+    print(examples_markdown(ex, header))
+
+
+if __name__ == "__main__":
+    main()

@@ -9,9 +9,11 @@
   and molecules by the flame equilibrium (:mod:`flamespec.render.seeding`).
 
 Coordinates: z is up (the last array axis); the burner / pool is centred on x = y = 0 at z = 0.
-``resolution`` is the number of cells along the longest box axis; the other axes get the same spacing
-(rounded), so voxels are near-cubic (:func:`flamespec.render.volume.near_cubic_grid`).  See ``docs/flames.md``
-for every model and its source.
+``resolution`` is the number of cells along the longest box axis (the laminar flames: cells per 1.5 flame lengths,
+so their 2.5 L_f box has 5/3 as many, :func:`~flamespec.render.laminar_flames.laminar_grid_cells`); the other axes
+get the same spacing (rounded), so voxels are near-cubic (:func:`flamespec.render.volume.near_cubic_grid`).  The
+crosswind fires (P&P Fig. 4) are built in :mod:`~flamespec.render.crosswind`.  See ``docs/flames.md`` for every
+model and its source.
 
 The laminar flames are built in :mod:`~flamespec.render.laminar_flames`, the pool fire and its correlations in
 :mod:`~flamespec.render.pool_fires`; their public names are importable from here.  This module holds the
@@ -23,6 +25,7 @@ from __future__ import annotations
 from typing import Callable
 
 from flamespec.render.crosswind import bonfire_crosswind, crosswind_fire, heptane_pool_fire
+from flamespec.render.example_resolution import DEFAULT_RESOLUTION
 from flamespec.render.laminar_flames import (
     SEED_METALS,
     FlameletTable,
@@ -57,7 +60,11 @@ __all__ = [
 # ---------------------------------------------------------------------------------------------- registry
 EXAMPLES: dict[str, Callable[..., Volume]] = {
     "candle": laminar_diffusion_flame,
-    "pool-fire": pool_fire,
+    # one flame at every resolution: the turbulence synthesised on the resolution-64 grid (the example's flame
+    # before its default grid became 128) and sampled by its trigonometric interpolant, so refining the grid
+    # converges to this flame (grid error against 256: 37 % at 64, 11 % at 128; docs/benchmarks.md §2)
+    "pool-fire": lambda resolution=DEFAULT_RESOLUTION["pool-fire"], **kw: pool_fire(
+        resolution, **{"noise_resolution": 64, **kw}),
     "heptane-pool-fire": heptane_pool_fire,
     "bonfire-crosswind": bonfire_crosswind,
     **{f"{m.lower()}-flame": (lambda resolution=64, _m=m, **kw: seeded_flame(_m, resolution, **kw))
