@@ -377,15 +377,10 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
         if saha is None:
             Tpos = T[T > 0] if T.ndim == 0 or float(T.min()) <= 0 else T     # T.min() of T > 0 is Tpos.min()
             Tn = temperature_nodes(max(float(Tpos.min()), 1.0) if Tpos.size else 1.0, float(T.max()), n_temperatures)
-            saha = (Tn, 1.0 / np.maximum(T, 1e-300), 1.0 / Tn[::-1])
-        Tn, inv_T, inv_Tn = saha
-        Zn = np.interp(inv_T, inv_Tn, sp.partition(Tn)[::-1])
-        Zi = np.interp(inv_T, inv_Tn, np.asarray(sp.ion_partition(Tn))[::-1])
-        state = ionization_equilibrium(T, n, Zn, Zi, sp.ionization_energy, electron_density_background)
-        fields[neutral] = n * state.neutral_fraction
-        if ion in stages:
-            fields[ion] = n * state.ion_fraction
-        else:
+            saha = (Tn, 1.0 / Tn[::-1])
+        fields[neutral], fields[ion] = _saha_split(T, n, sp, *saha, electron_density_background, ion in stages)
+        if ion not in stages:
+            del fields[ion]
             skipped[ion] = "no bundled line list of the ion (its density is still in the Saha balance)"
     fv = None if soot_volume_fraction is None else np.asarray(soot_volume_fraction, dtype=float)
     if fv is not None and np.any(fv > 0):
@@ -393,6 +388,36 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
     elif fv is not None:
         skipped["soot"] = "zero volume fraction everywhere"
     return fields, skipped
+
+
+def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool):
+    """Densities of the neutral and (``with_ion``) the ion stage, ``n x_neutral`` and ``n x_ion``, of
+    :func:`~flamespec.spectra.populations.ionization_equilibrium` with the partition functions interpolated in 1/T
+    from the nodes ``Tn``.  Every step is voxel by voxel, so a 3-D field is done one x-plane at a time into the two
+    result arrays (the same numbers as on the whole field, without a dozen whole-field temporaries: at 256^3 each
+    is 62 MB); the results are read-only (a medium shares them)."""
+    Zn_nodes = sp.partition(Tn)[::-1]
+    Zi_nodes = np.asarray(sp.ion_partition(Tn))[::-1]
+
+    def split(Ti, ni, out_neutral, out_ion):
+        inv = 1.0 / np.maximum(Ti, 1e-300)
+        state = ionization_equilibrium(Ti, ni, np.interp(inv, inv_Tn, Zn_nodes), np.interp(inv, inv_Tn, Zi_nodes),
+                                       sp.ionization_energy, background)
+        np.multiply(ni, state.neutral_fraction, out=out_neutral)
+        if out_ion is not None:
+            np.multiply(ni, state.ion_fraction, out=out_ion)
+
+    neutral = np.empty(T.shape)
+    ion = np.empty(T.shape) if with_ion else None
+    if T.ndim == 3:
+        for i in range(T.shape[0]):
+            split(T[i], n[i], neutral[i], None if ion is None else ion[i])
+    else:
+        split(T, n, neutral, ion)
+    for a in (neutral, ion):
+        if a is not None:
+            a.flags.writeable = False
+    return neutral, ion
 
 
 def scene_spectra(fields: dict[str, np.ndarray], T_min: float, T_max: float, pressure: float, path_length: float,

@@ -21,7 +21,8 @@ from functools import lru_cache
 import numpy as np
 
 from flamespec.errors import ValidationError
-from flamespec.optics.colorimetry import colour_science, whitepoint_xy
+from flamespec.optics.cie_data import cie_array
+from flamespec.optics.colorimetry import whitepoint_xy
 from flamespec.render.gamut import (
     XYZ_to_linear_srgb,
     reference_colour_linear,
@@ -36,10 +37,9 @@ __all__ = ["XYZ_to_LMS_hpe", "LMS_to_XYZ_hpe", "naka_rushton", "adaptation_sigma
 
 @lru_cache(maxsize=1)
 def _matrices():
-    """(XYZ->HPE, HPE->XYZ, XYZ->linear sRGB, D65 xy), read-only."""
-    hunt = colour_science("colour.appearance.hunt")
-    srgb = colour_science("colour.models.rgb.datasets.srgb")
-    out = tuple(np.array(m, dtype=float) for m in (hunt.MATRIX_XYZ_TO_HPE, hunt.MATRIX_HPE_TO_XYZ, srgb.MATRIX_XYZ_TO_sRGB))
+    """(XYZ->HPE, HPE->XYZ, XYZ->linear sRGB, D65 xy), read-only (colour-science's matrices, bundled:
+    :mod:`flamespec.optics.cie_data`, so displaying an image does not import colour-science)."""
+    out = tuple(np.array(cie_array(k)) for k in ("xyz_to_hpe", "hpe_to_xyz", "xyz_to_srgb"))
     out = out + (whitepoint_xy("D65"),)
     for a in out:
         a.setflags(write=False)
@@ -224,7 +224,7 @@ def display_image(XYZ_image, adaptation="mean", n: float = 1.0, gamut: str = "cl
     elif gamut != "clip":
         raise ValidationError(f"unknown gamut mapping {gamut!r}; expected 'clip' or 'desaturate'")
     rgb = np.clip(rgb, 0.0, 1.0)
-    return np.clip(np.asarray(colour_science().cctf_encoding(rgb, function="sRGB"), dtype=float), 0.0, 1.0)
+    return np.clip(srgb_encode(rgb), 0.0, 1.0)     # IEC 61966-2-1 eq. 5 (colour-science's cctf_encoding, same numbers)
 
 
 def srgb_hex(rgb):

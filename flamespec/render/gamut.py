@@ -26,7 +26,8 @@ from functools import lru_cache
 import numpy as np
 
 from flamespec.errors import ValidationError
-from flamespec.optics.colorimetry import colour_science, whitepoint_xy
+from flamespec.optics.cie_data import cie_array
+from flamespec.optics.colorimetry import whitepoint_xy
 
 __all__ = ["XYZ_to_linear_srgb", "linear_srgb_to_XYZ", "cielab_hue", "cielab", "reference_colour_linear",
            "srgb_encode", "srgb_decode", "srgb_cielab_hue", "hue_difference"]
@@ -39,10 +40,10 @@ _CUSP_POINTS = 1024
 
 @lru_cache(maxsize=1)
 def _srgb_matrices():
-    """(XYZ -> linear sRGB, linear sRGB -> XYZ, D65 white XYZ with Y = 1), read-only."""
-    srgb = colour_science("colour.models.rgb.datasets.srgb")
-    to_rgb = np.array(srgb.MATRIX_XYZ_TO_sRGB, dtype=float)
-    to_xyz = np.array(srgb.MATRIX_sRGB_TO_XYZ, dtype=float)
+    """(XYZ -> linear sRGB, linear sRGB -> XYZ, D65 white XYZ with Y = 1), read-only (colour-science's matrices,
+    bundled: :mod:`flamespec.optics.cie_data`)."""
+    to_rgb = np.array(cie_array("xyz_to_srgb"))
+    to_xyz = np.array(cie_array("srgb_to_xyz"))
     x, y = whitepoint_xy("D65")
     white = np.array([x / y, 1.0, (1.0 - x - y) / y])
     for a in (to_rgb, to_xyz, white):

@@ -39,3 +39,23 @@ def test_cmf_weights_need_no_colour_import():
     assert out[0] == "False"
     # the same weights as colour-science's table gives (the sum of the CMF integrals over 360-830 nm, in m)
     assert float(out[1]) == float(cmf_bin_weights(np.linspace(360e-9, 830e-9, 81)).sum())
+
+
+def test_srgb_encoding_is_colour_sciences():
+    import colour
+
+    from flamespec.render.gamut import srgb_encode
+
+    v = np.concatenate([np.linspace(0.0, 1.0, 20001), np.random.default_rng(0).random(10000), [0.0031308]])
+    assert np.array_equal(srgb_encode(v), np.asarray(colour.cctf_encoding(v, function="sRGB"), dtype=float))
+
+
+def test_display_needs_no_colour_import():
+    code = ("import sys, numpy as np\n"
+            "from flamespec.render.display import display_xyz\n"
+            "from flamespec.render.options import DisplayOptions\n"
+            "XYZ = np.random.default_rng(1).random((8, 8, 3)) * 50\n"
+            "rgb = display_xyz(XYZ, DisplayOptions())\n"
+            "print('colour' in sys.modules, np.isfinite(rgb).all())\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["False", "True"]
