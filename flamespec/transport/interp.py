@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["voxel_coordinate", "axis_cell", "upper_node", "lerp", "mix", "trilinear", "trilinear_field",
+__all__ = ["voxel_coordinate", "axis_cell", "upper_node", "lerp", "mix", "mix_bound", "trilinear", "trilinear_field",
            "grid_cells", "table_inverse_spacing", "table_fraction", "table_position", "table_guess", "table_interval", "table_grid_map",
            "TABLE_GRID_GENERAL", "TABLE_GRID_UNIFORM_T", "TABLE_GRID_UNIFORM_INV_T"]
 
@@ -80,6 +80,12 @@ def mix(acc, w, a, b, f):
     """One absorber's term of a mixture coefficient: ``acc + w lerp(a, b, f)`` (weight times the table entry
     linear in T; coefficients add over absorbers, P&P eq. 4)."""
     return acc + w * lerp(a, b, f)
+
+
+def mix_bound(acc, w, a, b):
+    """Upper bound of :func:`mix` ``(acc, w, a, b, f)`` for every ``f`` in [0, 1] and ``w >= 0``:
+    ``acc + w max(a, b)`` (a linear interpolation stays within its end values)."""
+    return acc + w * np.maximum(a, b)
 
 
 def trilinear(v000, v100, v010, v110, v001, v101, v011, v111, fx, fy, fz):

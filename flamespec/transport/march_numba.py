@@ -83,12 +83,12 @@ PARALLEL_MIN_RAYS = 256
 
 def medium_arguments(medium: Medium) -> tuple:
     """The medium as the kernels read it: ``(lo, 1/h, packed fields, T grid, inverse T spacing, table-grid map (3),
-    kappa, emission)``."""
+    kappa, emission, per-node kappa maximum over the channels)``."""
     g = medium.grid
     tab = medium.tables
     kind, origin, inv_step = tab.grid_map
     return (g.bounds_min, 1.0 / g.spacing, medium.packed_fields, tab.temperature, tab.inverse_spacing, int(kind),
-            float(origin), float(inv_step), tab.kappa, tab.emission)
+            float(origin), float(inv_step), tab.kappa, tab.emission, tab.kappa_node_max)
 
 
 def _no_skip():

@@ -148,6 +148,12 @@ class MediumTables:
         return readonly(interp.table_inverse_spacing(self.temperature), np.float64)
 
     @functools.cached_property
+    def kappa_node_max(self) -> np.ndarray:
+        """``max_c kappa[a, iT, c]``, shape (nA, nT): the kernels' per-sample optical-depth bound (with
+        :func:`interp.mix_bound`), which lets a sample that is thin in every channel skip the exponential."""
+        return readonly(self.kappa.max(axis=2), np.float64)
+
+    @functools.cached_property
     def grid_map(self) -> tuple:
         """``(kind, origin, inv_step)`` of the temperature grid, see :func:`table_grid_map` (computed once)."""
         return table_grid_map(self.temperature)

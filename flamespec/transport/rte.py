@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 __all__ = ["phi", "phi_series", "phi_closed", "exp_neg", "exp_phi", "segment_transmittance", "segment_source",
-           "segment_accumulate", "segment_update", "segment_update_thin", "segment_end", "segment_midpoint",
+           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "is_thin", "segment_end", "segment_midpoint",
            "add_background", "TAU_SERIES"]
 
 #: Below this optical depth :func:`phi` uses its Taylor series (8 terms, truncation error < tau^8/9! <
@@ -186,6 +186,22 @@ def segment_update(L, T_acc, kappa, j, ds):
     tau = kappa * ds
     e, p = exp_phi(tau)
     return segment_accumulate(L, T_acc, j, ds, p, e)
+
+
+def segment_update_series(L, T_acc, kappa, j, ds):
+    """:func:`segment_update` for a segment known to be thin (``kappa ds < TAU_SERIES``): ``p = phi_series(tau)``
+    and ``exp(-tau) = 1 - tau p`` (within ~1 ulp of ``exp(-tau)``: ``tau p <= 1/32``), no exponential (P&P eq. 3).
+    The kernels' many-channel loop uses it on samples whose optical-depth bound :func:`is_thin` holds for every
+    channel (branch-free, so the loop vectorises); the reference is :func:`segment_update` (agreement tested)."""
+    tau = kappa * ds
+    p = phi_series(tau)
+    return segment_accumulate(L, T_acc, j, ds, p, 1.0 - tau * p)
+
+
+def is_thin(kappa_bound, ds):
+    """Whether a segment of length ``ds`` whose absorption is at most ``kappa_bound`` [m^-1] in every channel is
+    thin for all of them: ``kappa_bound ds < TAU_SERIES`` (:func:`segment_update_series` applies)."""
+    return kappa_bound * ds < TAU_SERIES
 
 
 def segment_update_thin(L, T_acc, kappa, j, ds):

@@ -30,10 +30,11 @@ from numba import prange
 
 from flamespec.transport.fastexp import FASTMATH, exp_phi_fast
 from flamespec.transport.grid import ray_at, slab_axis
-from flamespec.transport.interp import axis_cell, mix, table_interval, trilinear, upper_node, voxel_coordinate
+from flamespec.transport.interp import axis_cell, mix, mix_bound, table_interval, trilinear, upper_node, voxel_coordinate
 from flamespec.transport.kernels import Spec, default_factory
 from flamespec.transport.majorant import block_exit, block_of, skip_to
-from flamespec.transport.rte import add_background, segment_end, segment_midpoint, segment_update, segment_update_thin
+from flamespec.transport.rte import (add_background, is_thin, segment_end, segment_midpoint, segment_update,
+                                    segment_update_series, segment_update_thin)
 from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
 
 __all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "walk_kernel"]
@@ -79,7 +80,7 @@ def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, ou
     emission, t_min)``.  (Its own function, so the parallel loop around it sees one call: numba's parfor
     analysis never meets the stepper's and operation's tuples; see ``_BLOCK``.)"""
     n_rays = order.shape[0]
-    lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab = med
+    lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb = med
     s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
     sig, W, has_sig, has_w, emission, t_min = op
     for q in range(rb * ray_block, min((rb + 1) * ray_block, n_rays)):
@@ -95,7 +96,7 @@ def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, ou
             if not found:
                 break
             acc, is_open = _op_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab,
-                                       cc, wa, kap, jj, sig, W, has_sig, has_w, emission, t_min, L, Tc)
+                                       kb, cc, wa, kap, jj, sig, W, has_sig, has_w, emission, t_min, L, Tc)
             active = more and is_open
         _op_finish(acc, L, Tc, bg)
         _step_finish(st, r, out_x)
@@ -291,8 +292,8 @@ def _xyz_start(L, Tc):
     return 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, -1
 
 
-def _xyz_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, cc, wa, kap, jj, sig, W,
-                 has_sig, has_w, emission, t_min, L, Tc):
+def _xyz_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb, cc, wa, kap, jj, sig,
+                 W, has_sig, has_w, emission, t_min, L, Tc):
     """Three channels in registers: the absorber sum, then the thin-segment update per channel."""
     L0, L1, L2, T0, T1, T2, last = acc
     last, it, ft, cell = _sample(last, cc, wa, mx, my, mz, lo, inv_h, F, tg, tdi, tkind, torig, tinv)
@@ -334,8 +335,8 @@ def _channels_start(L, Tc):
     return (-1,)
 
 
-def _channels_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, cc, wa, kap, jj, sig, W,
-                      has_sig, has_w, emission, t_min, L, Tc):
+def _channels_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb, cc, wa, kap, jj,
+                      sig, W, has_sig, has_w, emission, t_min, L, Tc):
     """Any number of channels: coefficients (+ ``sigma_s w(x)`` in the attenuation), then the update."""
     last, it, ft, cell = _sample(acc[0], cc, wa, mx, my, mz, lo, inv_h, F, tg, tdi, tkind, torig, tinv)
     ws = 0.0
@@ -345,19 +346,21 @@ def _channels_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig,
             i0, j0, k0, fx, fy, fz = cell
             ws = _field(W, 0, i0, upper_node(i0, W.shape[0]), j0, upper_node(j0, W.shape[1]), k0,
                         upper_node(k0, W.shape[2]), fx, fy, fz)
-    n_open = _channels_update(ktab, etab, wa, it, ft, seg, kap, jj, L, Tc, t_min, sig, ws,
-                              emission)
+    n_open = _channels_update(ktab, etab, kb, wa, it, ft, seg, kap, jj, L, Tc, t_min, sig, ws, emission)
     return (last,), n_open > 0
 
 
-def _channels_update_py(ktab, etab, wa, it, ft, seg, kap, jj, L, Tc, t_min, sig, ws, emission):
+def _channels_update_py(ktab, etab, kb, wa, it, ft, seg, kap, jj, L, Tc, t_min, sig, ws, emission):
     """kappa_c, j_c (sum over absorbers, :func:`flamespec.transport.interp.mix`) and P&P eq. 3 for every channel,
     in loops over the channel axis that LLVM vectorises; returns how many channels have T >= t_min.
 
     All absorbers but the last are summed into ``kap``/``jj`` (the first one writes them: no zeroing pass);
     the last one's term, the extra extinction ``ws sigma_c`` and the update are one loop, so the coefficients
     of the last absorber (the only one of a soot-only scene) never go through memory.  A zero weight adds
-    exactly 0, as the reference's skipped term."""
+    exactly 0, as the reference's skipped term.  From ``VECTOR_MIN_CHANNELS`` channels on, a sample without
+    extra extinction whose optical-depth bound (``kb``, :func:`flamespec.transport.interp.mix_bound`) is thin
+    for every channel (:func:`flamespec.transport.rte.is_thin`) takes the exponential-free
+    :func:`flamespec.transport.rte.segment_update_series` (the identity of the three-channel path)."""
     nC = kap.shape[0]
     last = wa.shape[0] - 1
     for a in range(last):
@@ -372,21 +375,40 @@ def _channels_update_py(ktab, etab, wa, it, ft, seg, kap, jj, L, Tc, t_min, sig,
                 jj[c] = mix(jj[c], w, etab[a, it, c], etab[a, it + 1, c], ft)
     w = wa[last]
     n_open = 0
-    if last == 0:
-        if nC >= VECTOR_MIN_CHANNELS:
+    if nC >= VECTOR_MIN_CHANNELS:
+        bound = 0.0
+        for a in range(last + 1):
+            bound = mix_bound(bound, wa[a], kb[a, it], kb[a, it + 1])
+        if ws == 0.0 and is_thin(bound, seg):
+            if last == 0:
+                for c in range(nC):  # vectorised, no exponential
+                    L[c], Tc[c] = segment_update_series(L[c], Tc[c], _channel_kappa(0.0, w, ktab, last, it, c, ft,
+                                                                                    ws, sig),
+                                                        _channel_emission(0.0, w, etab, last, it, c, ft, emission),
+                                                        seg)
+                    n_open += Tc[c] >= t_min
+            else:
+                for c in range(nC):
+                    L[c], Tc[c] = segment_update_series(L[c], Tc[c], _channel_kappa(kap[c], w, ktab, last, it, c, ft,
+                                                                                    ws, sig),
+                                                        _channel_emission(jj[c], w, etab, last, it, c, ft, emission),
+                                                        seg)
+                    n_open += Tc[c] >= t_min
+        elif last == 0:
             for c in range(nC):  # vectorised (no libm call)
                 L[c], Tc[c] = segment_update_vec(L[c], Tc[c], _channel_kappa(0.0, w, ktab, last, it, c, ft, ws, sig),
                                                  _channel_emission(0.0, w, etab, last, it, c, ft, emission), seg)
                 n_open += Tc[c] >= t_min
-        else:  # few channels: scalar code, libm's exp has the shorter latency
+        else:
             for c in range(nC):
-                L[c], Tc[c] = segment_update(L[c], Tc[c], _channel_kappa(0.0, w, ktab, last, it, c, ft, ws, sig),
-                                             _channel_emission(0.0, w, etab, last, it, c, ft, emission), seg)
+                L[c], Tc[c] = segment_update_vec(L[c], Tc[c], _channel_kappa(kap[c], w, ktab, last, it, c, ft, ws,
+                                                                             sig),
+                                                 _channel_emission(jj[c], w, etab, last, it, c, ft, emission), seg)
                 n_open += Tc[c] >= t_min
-    elif nC >= VECTOR_MIN_CHANNELS:
+    elif last == 0:  # few channels: scalar code, libm's exp has the shorter latency
         for c in range(nC):
-            L[c], Tc[c] = segment_update_vec(L[c], Tc[c], _channel_kappa(kap[c], w, ktab, last, it, c, ft, ws, sig),
-                                             _channel_emission(jj[c], w, etab, last, it, c, ft, emission), seg)
+            L[c], Tc[c] = segment_update(L[c], Tc[c], _channel_kappa(0.0, w, ktab, last, it, c, ft, ws, sig),
+                                         _channel_emission(0.0, w, etab, last, it, c, ft, emission), seg)
             n_open += Tc[c] >= t_min
     else:
         for c in range(nC):
