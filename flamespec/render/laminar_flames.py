@@ -238,9 +238,10 @@ def laminar_diffusion_flame(resolution: int = 64, *, flame_length: float = 0.05,
 
 
 #: Default box height in flame lengths: the plume above the tip stays hot (Z_c ~ x0 / x on the axis), and a box of
-#: 1.5 L_f cut it at 1794 K, a flat top 72/255 bright in the displayed Na flame; at 2.5 L_f the top layer is at
-#: 1383 K and the cut is invisible (benchmarks/results/laminar_height.md: luminance lost through the top face
-#: <= 3e-3 at 1.5 L_f, <= 2.2e-6 at 2.5 L_f for Li, Na, K, ...; 0/255 at the top edge of every displayed flame).
+#: 1.5 L_f cut it at 1794 K, a flat top 92/227 and 72/227 bright in the displayed Cu and Na flames; at 2.5 L_f the
+#: top layer is at 1383 K and the cut is invisible (benchmarks/results/laminar_height.md: image luminance lost
+#: through the top face <= 4.8e-3 at 1.5 L_f, <= 2.1e-6 at 2.5 L_f for the eight lineup metals; 0/255 at the top
+#: edge of every displayed flame).
 DEFAULT_HEIGHT_FLAME_LENGTHS = 2.5
 #: ``resolution`` counts the cells over this many flame lengths (the voxel size h = 1.5 L_f / resolution, as when
 #: the box was 1.5 L_f tall), so a taller box gets more cells, not coarser ones.
