@@ -54,8 +54,9 @@ def block_extremum(a: np.ndarray, block: int, margin: int, take_max: bool) -> np
     """Max (or min) of a 3-D array over each block of ``block^3`` voxels widened by ``margin`` voxels on every
     side (clipped at the array edges).  Separable, axis by axis, so the work shrinks after each axis: along an
     axis each block's own voxels are reduced through a reshape and its ``margin`` neighbours on either side by
-    one gather of those rows only (no running filter over every voxel); indices clipped to the array repeat its
-    end voxels, which lie in the clipped window anyway, so the result is exactly that of the clipped window."""
+    strided views of those rows only (a gather where ``margin > block``; no running filter over every voxel);
+    indices clipped to the array repeat its end voxels, which lie in the clipped window anyway, so the result is
+    exactly that of the clipped window.  (A single block has no neighbours: its window is the whole axis.)"""
     red = np.maximum if take_max else np.minimum
     reduce = np.max if take_max else np.min
     for axis in range(3):
@@ -69,7 +70,20 @@ def block_extremum(a: np.ndarray, block: int, margin: int, take_max: bool) -> np
         if full < nb:
             parts.append(reduce(a[full * block:], axis=0, keepdims=True))
         out = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=0)
-        if margin:
+        if margin and nb > 1 and margin <= block:
+            # the rows just below block b (b >= 1) are the last `margin` rows of block b - 1 and those just above
+            # block b (b <= nb - 2) the first rows of block b + 1: one strided view per row offset, no gather copy
+            # (where block b + 1 is the short last block, indices clipped to row n - 1, which is its own row)
+            below = above = None
+            for k in range(margin):
+                r = a[block - 1 - k: block * (nb - 1) - k: block]
+                below = r if below is None else red(below, r)
+                last = block * (nb - 1) + k
+                r = a[block + k: last + 1: block] if last < n else a[np.minimum(block * np.arange(1, nb) + k, n - 1)]
+                above = r if above is None else red(above, r)
+            out[1:] = red(out[1:], below)
+            out[:-1] = red(out[:-1], above)
+        elif margin and nb > 1:
             starts = np.arange(nb) * block
             ends = np.minimum(starts + block, n)
             off = np.arange(1, margin + 1)

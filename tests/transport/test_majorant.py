@@ -16,7 +16,7 @@ def _brute(a, block, margin, take_max):
     return out
 
 
-@pytest.mark.parametrize("shape", [(9, 8, 17), (1, 3, 5), (16, 16, 16)])
+@pytest.mark.parametrize("shape", [(9, 8, 17), (1, 3, 5), (16, 16, 16), (10, 13, 25)])
 @pytest.mark.parametrize("block, margin", [(8, 2), (3, 2), (1, 2), (4, 0), (2, 5)])
 def testblock_extremum_is_the_clipped_window_extremum(shape, block, margin):
     a = np.random.default_rng(sum(shape) + block).random(shape)
