@@ -272,13 +272,18 @@ def _project(X, axis: PlumeAxis, e_w, e_c, flame_height: float, blend: float):
     r_o = np.interp(X[:, 2], axis.z, axis.rho)
     h = X[:, :2] - r_o[:, None] * e_w[None, :2]
     a_o, c_o = h @ e_w[:2], h @ e_c[:2]
-    # perpendicular map
-    P = np.stack([axis.rho * e_w[0], axis.rho * e_w[1], axis.z], axis=-1)
-    t = np.stack([np.sin(axis.tilt) * e_w[0], np.sin(axis.tilt) * e_w[1], np.cos(axis.tilt)], axis=-1)
-    n_a = np.stack([np.cos(axis.tilt) * e_w[0], np.cos(axis.tilt) * e_w[1], -np.sin(axis.tilt)], axis=-1)
+    # perpendicular map: the nearest of ~256 axis points, then the projection onto its tangent line (first order in
+    # the point spacing; exact for a straight axis).  A denser tree costs more than it gains: nearest-neighbour
+    # queries against a near-straight curve visit many nodes (4001 points: 19 s for 1.2e6 voxels, 256: ~1 s).
+    k = max(1, axis.s.size // 256)
+    sub = np.arange(0, axis.s.size, k)
+    P = np.stack([axis.rho[sub] * e_w[0], axis.rho[sub] * e_w[1], axis.z[sub]], axis=-1)
+    tl = axis.tilt[sub]
+    t = np.stack([np.sin(tl) * e_w[0], np.sin(tl) * e_w[1], np.cos(tl)], axis=-1)
+    n_a = np.stack([np.cos(tl) * e_w[0], np.cos(tl) * e_w[1], -np.sin(tl)], axis=-1)
     _, j = cKDTree(P).query(X, workers=-1)
     d = X - P[j]
-    s_p = np.clip(axis.s[j] + np.einsum("ij,ij->i", d, t[j]), 0.0, None)
+    s_p = np.clip(axis.s[sub][j] + np.einsum("ij,ij->i", d, t[j]), 0.0, None)
     a_p, c_p = np.einsum("ij,ij->i", d, n_a[j]), d @ e_c
     u = np.clip((s_p - flame_height) / blend, 0.0, 1.0)
     w = 1.0 - u * u * (3.0 - 2.0 * u)                 # 1 in the flame, 0 in the plume
