@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from flamespec.errors import ValidationError
 from flamespec.render import crosswind as W
 from flamespec.render import flames as F
+from flamespec.render.scene import load_scene
 
 RES = 32
 D, MF, RHO = 1.0, 0.0674, 1.2    # a 1 m heptane pool's burning rate (0.101 (1 - e^-1.1) kg m^-2 s^-1), air
@@ -120,3 +123,13 @@ def test_bonfire_and_heptane_defaults():
     assert float(b.metadata["flame_tilt_deg"]) == pytest.approx(63.7, abs=0.5)
     with pytest.raises(TypeError):
         W.crosswind_fire(16, height=2.0)
+
+
+@pytest.mark.parametrize("name", ["heptane_pool_fire", "bonfire_crosswind"])
+def test_fig4_scene_files_load(name):
+    """The gallery's scene files load, name the crosswind examples and look at the flame (inside its box)."""
+    scene = load_scene(Path(__file__).resolve().parents[2] / "examples" / f"{name}.toml")
+    assert scene.volume.example == name.replace("_", "-") and scene.volume.example in F.EXAMPLES
+    v = F.EXAMPLES[scene.volume.example](resolution=16)
+    assert np.all(np.asarray(scene.camera.look_at) >= v.bounds_min) and np.all(np.asarray(scene.camera.look_at)
+                                                                               <= v.bounds_max)
