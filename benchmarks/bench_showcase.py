@@ -39,11 +39,13 @@ RESULTS = HERE / "results"
 
 
 def _passes(tracer, camera, budget_s, min_passes=2):
-    """Accumulate one-sample passes (seeds 0, 1, ...) into even/odd sums until the budget is spent."""
+    """Accumulate one-sample passes into two independent half renders until the budget is spent: the even passes
+    are passes 0, 1, 2, ... of a render with seed 0, the odd ones of a render with seed 1 (two independent
+    rotations of the quasi-random sequences, and independent random streams)."""
     acc = [None, None]
     n, t0, c0 = 0, time.perf_counter(), time.process_time()
     while n < min_passes or time.perf_counter() - t0 < budget_s:
-        img = tracer.render(camera, spp=1, seed=n, progress=False)
+        img = tracer.render(camera, spp=1, seed=n % 2, first_pass=n // 2, progress=False)
         k = n % 2
         acc[k] = img if acc[k] is None else acc[k] + img
         n += 1
@@ -66,7 +68,7 @@ def main(argv=None) -> int:
     lines = [f"# Lit scenes: noise vs time, equal time (benchmarks/bench_showcase.py{' --quick' if a.quick else ''})",
              "", f"{W}x{H} pixels, XYZ mode, numba, {budget:g} s per showcase and estimator (one-sample passes "
              f"until the budget is spent; the guide's pre-pass counts in it). `uptime` before: {uptime}.", "",
-             "| showcase | estimator | light samples / bounces / guide | passes | time [s] | s / pass (wall / CPU) | "
+             "| showcase | estimator | light samples / bounces / guide, QMC | passes | time [s] | s / pass (wall / CPU) | "
              "rel. RMS noise (lit surfaces) | passes for 2 % | s for 2 % (wall / CPU) |",
              "|---|---|---|---:|---:|---:|---:|---:|---:|"]
     for name in ([a.only] if a.only else list(SHOWCASES)):
@@ -81,7 +83,8 @@ def main(argv=None) -> int:
                 tracer = sc.guided(base)
                 tg, cg = time.perf_counter() - t0, time.process_time() - c0
             else:
-                tracer = dataclasses.replace(base, estimator="mis" if est == "mis-4" else "point", light_samples=4)
+                tracer = dataclasses.replace(base, estimator="mis" if est == "mis-4" else "point", light_samples=4,
+                                             quasi_random=False)
                 tg = cg = 0.0
             tracer.render(tiny, spp=1, progress=False)                      # warm-up: kernels compiled
             ea, eb, n, t, c = _passes(tracer, sc.camera, budget - tg)
@@ -90,7 +93,7 @@ def main(argv=None) -> int:
                                         box=(sc.volume.bounds_min, sc.volume.bounds_max))
             noise = relative_rms_noise(ea, eb, mask)
             need = int(np.ceil(n * (noise / 0.02) ** 2))
-            g = "yes" if tracer.guide is not None else "no"
+            g = ("guide" if tracer.guide is not None else "-") + (", QMC" if tracer.quasi_random else "")
             lines.append(f"| {name} | {est} | {tracer.light_samples} / {tracer.bounces} / {g} | {n} | {t + tg:.1f} | "
                          f"{t / n:.2f} / {c / n:.2f} | {noise:.1%} | {need} | {need * t / n + tg:.0f} / "
                          f"{need * c / n + cg:.0f} |")

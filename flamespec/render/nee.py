@@ -77,7 +77,7 @@ def light_density(sampler) -> np.ndarray:
     return (sampler.prob / (sampler.cdf[-1] * sampler.voxel_volume)).reshape(sampler.shape)
 
 
-def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, record=None) -> np.ndarray:
+def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, record=None, qmc=None) -> np.ndarray:
     """Outgoing radiance (N, nC) of Lambertian points: direct light by light + BSDF MIS, indirect by the BSDF ray.
 
     ``tracer`` is a :class:`~flamespec.render.pathtrace.PathTracer` (its medium, scene, sampler, light_samples,
@@ -85,7 +85,9 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     (:mod:`flamespec.render.guiding`) the BSDF direction is drawn from its mixture ``p_mix`` and weighted by it.
     ``record``: a list that receives ``(points, directions, Y(L_e + Tr L_in) cos / p_mix)`` of the BSDF rays
     (guide training; trained on ``Tr L_in`` alone the guide measured worse on the pool-fire floor, 0.64 vs 0.48
-    relative std per pass).
+    relative std per pass).  ``qmc``: ``(PassSequence, pixel of each point)`` (:mod:`flamespec.render.qmc`) -- the
+    light strata's offsets (base 2) and the cosine direction (bases 3, 5) of the first hit are taken from each pixel's
+    rotated Halton sequence over the passes instead of ``rng``.
     """
     p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     nrm = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
@@ -101,14 +103,20 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     p, nrm, a = p[live], nrm[live], alb[live]
     m = live.size
     guide = tracer.guide
+    U = None
+    if qmc is not None and depth == 0:
+        seq, pix = qmc
+        U = seq.uniforms(np.asarray(pix)[live])                        # (m, nL + 2)
     # the n_L voxel picks of a point are stratified in [0, 1): one per 1/n_L of the emission
-    u = ((np.arange(nL)[:, None] + rng.random((nL, m))) / nL).ravel()
+    r = rng.random((nL, m)) if U is None else U[:, :nL].T
+    u = ((np.arange(nL)[:, None] + r) / nL).ravel()
     y, _ = tracer.sampler.sample(nL * m, rng, u=u)
     P = np.concatenate([np.tile(p, (nL, 1)), p])
     N = np.concatenate([np.tile(nrm, (nL, 1)), nrm])
     v = y - P[:nL * m]
     dL = v / np.maximum(np.linalg.norm(v, axis=1), 1e-300)[:, None]
-    dB = cosine_directions(nrm, rng.random(m), rng.random(m))
+    dB = (cosine_directions(nrm, rng.random(m), rng.random(m)) if U is None
+          else cosine_directions(nrm, U[:, nL], U[:, nL + 1]))
     if guide is not None:
         cells = guide.cells(p)
         ug = rng.random((4, m))

@@ -51,6 +51,7 @@ from flamespec.backend import DEFAULT_BACKEND, check_backend
 from flamespec.errors import ValidationError
 from flamespec.render.geometry import Scene
 from flamespec.render.nee import active_box, light_density, surface_radiance_mis
+from flamespec.render.qmc import PassSequence
 from flamespec.transport.march import march
 from flamespec.transport.march_numpy import resolve_background, step_length
 from flamespec.transport.medium import Medium, coefficients_at
@@ -266,6 +267,7 @@ class PathTracer:
     estimator: str = "mis"
     indirect_light_samples: int | None = None
     guide: object = None
+    quasi_random: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "_bg", resolve_background(self.background, self.medium.n_channels))
@@ -408,7 +410,7 @@ class PathTracer:
         return L, T, hit
 
     # ------------------------------------------------------------------------------------------ surfaces
-    def surface_radiance(self, points, normals, albedo, rng, depth: int = 0):
+    def surface_radiance(self, points, normals, albedo, rng, depth: int = 0, qmc=None):
         """Outgoing radiance of Lambertian surface points (direct + ``bounces - depth`` indirect bounces).
 
         Parameters
@@ -428,7 +430,7 @@ class PathTracer:
             Radiance [W m^-2 sr^-1 per channel unit].
         """
         if self.estimator == "mis":
-            return surface_radiance_mis(self, points, normals, albedo, rng, depth)
+            return surface_radiance_mis(self, points, normals, albedo, rng, depth, qmc=qmc)
         p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
         nrm = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
         alb = np.asarray(albedo, dtype=np.float64)
@@ -456,7 +458,7 @@ class PathTracer:
         return Lo
 
     def render(self, camera, *, spp: int = 4, seed: int = 0, tile_size: int = 2048, threads: int | None = None,
-               progress: bool = True, pixel_offsets=None) -> np.ndarray:
+               progress: bool = True, pixel_offsets=None, first_pass: int = 0) -> np.ndarray:
         """Render an image (H, W, nC): ``spp`` jittered passes; surface shading in threaded tiles.
 
         Parameters
@@ -475,6 +477,9 @@ class PathTracer:
         pixel_offsets : array_like (spp, H*W, 2), optional
             Sub-pixel sample positions of each pass (:func:`flamespec.render.pixel_filter.pixel_sample_offsets`);
             default: uniform random points in the pixels (the centres when spp = 1).
+        first_pass : int
+            Number of the first pass (its random stream and quasi-random point): ``spp`` = 1 calls with
+            ``first_pass`` = 0, 1, ... continue one render.
 
         Returns
         -------
@@ -496,11 +501,14 @@ class PathTracer:
 
             bar = tqdm(total=spp, unit="pass", desc="path trace", leave=False)
         try:
+            seq = None
+            if self.quasi_random and self.estimator == "mis":
+                seq = PassSequence.for_render(0, camera.height * camera.width, (2,) * self.light_samples + (3, 5), seed)
             with ThreadPoolExecutor(max_workers=threads) as pool:
-                for s in range(spp):
+                for s in range(first_pass, first_pass + spp):
                     rng = np.random.default_rng([int(seed), s])
                     if pixel_offsets is not None:
-                        o, d = camera.generate_rays(rng=rng, offsets=pixel_offsets[s])
+                        o, d = camera.generate_rays(rng=rng, offsets=pixel_offsets[s - first_pass])
                     else:
                         o, d = camera.generate_rays(jitter=spp > 1, rng=rng)
                     L, T, hit = self.primary(o, d, rng.random(o.shape[0]), rng)
@@ -511,8 +519,9 @@ class PathTracer:
                         def work(args, hit=hit, T=T, s=s):
                             k, idx = args
                             r = np.random.default_rng([int(seed), s, k + 1])
+                            q = None if seq is None else (seq.at(s), idx)
                             return idx, T[idx] * self.surface_radiance(hit.position[idx], hit.normal[idx],
-                                                                        hit.albedo[idx], r)
+                                                                        hit.albedo[idx], r, qmc=q)
                         for idx, Ls in pool.map(work, enumerate(chunks)):
                             L[idx] += Ls
                     acc += L

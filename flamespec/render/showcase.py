@@ -89,6 +89,9 @@ class ShowcaseScene:
     guide : bool
         Learn a direction guide for the BSDF rays in a pre-pass (:func:`~flamespec.render.guiding.train_guide`)
         before rendering.
+    quasi_random : bool
+        Light strata and cosine directions of the first hit from rotated Halton sequences over the passes
+        (:mod:`flamespec.render.qmc`).
     step_fraction : float
         Camera-ray march step (fraction of the smallest voxel edge).
     description : str
@@ -106,6 +109,7 @@ class ShowcaseScene:
     description: str = ""
     extra: dict = field(default_factory=dict)
     guide: bool = False
+    quasi_random: bool = True
 
     def tracer(self, medium, *, backend: str = DEFAULT_BACKEND):
         """The :class:`~flamespec.render.pathtrace.PathTracer` of this scene for a given medium."""
@@ -116,7 +120,7 @@ class ShowcaseScene:
             n = refractive_index_grid(self.volume, exaggerate=self.refraction_exaggerate)
             refr = refractive_field(n, medium.grid)
         return PathTracer(medium, scene, refraction=refr, light_samples=self.light_samples, bounces=self.bounces,
-                          step_fraction=self.step_fraction, backend=backend)
+                          step_fraction=self.step_fraction, backend=backend, quasi_random=self.quasi_random)
 
     def guided(self, tracer, *, seed: int = 0):
         """``tracer`` with the BSDF-ray guide learned for this scene's camera (unchanged when ``guide`` is off)."""
@@ -162,7 +166,7 @@ def stick_behind_flame(resolution: int = 48, width: int = 160, height: int = 200
                           name="stick")
     cam = PinholeCamera(position=(0.0, -0.30, 0.045), look_at=(0.0, 0.0, 0.045), up=(0, 0, 1), fov_y_deg=24.0,
                         width=width, height=height)
-    # 32 light samples: the stick's lit pixels are few, camera rays dominate a pass (bench_showcase: 2 % in ~5 passes)
+    # 32 light samples: the stick's lit pixels are few and camera rays dominate a pass (2 % in ~5 passes, not ~54)
     return ShowcaseScene("stick_behind_flame", vol, cam, (stick,), spp=spp, refraction_exaggerate=exaggerate,
                          light_samples=32, bounces=0,
                          description="a wooden stick behind a candle flame, warped by the hot air (refraction "
@@ -199,7 +203,8 @@ def pool_fire_floor(resolution: int = 48, width: int = 200, height: int = 150, s
     back = quad_mesh([-4.0, 2.5, 0.0], [8.0, 0, 0], [0, 0, 4.0], albedo=(0.5, 0.5, 0.5), name="back wall")
     cam = PinholeCamera(position=(0.0, -3.6, 1.3), look_at=(0.0, 0.0, 0.7), up=(0, 0, 1), fov_y_deg=45.0,
                         width=width, height=height)
-    # a learned guide for the BSDF ray: the wall's bounce light from the floor under the fire (bench_showcase)
+    # a learned guide for the BSDF ray: the wall's bounce light from the floor under the fire (160x120, 2 x 8
+    # passes: relative noise per pass 1.00 -> 0.69, same CPU per pass, 6 s pre-pass)
     return ShowcaseScene("pool_fire_floor", vol, cam, (floor, back), spp=spp, refraction_exaggerate=None,
                          light_samples=4, bounces=1, guide=True,
                          description="a 0.3 m n-heptane pool fire lighting a floor and a wall, the only light "
@@ -218,7 +223,7 @@ def pool_fire_room(resolution: int = 48, width: int = 200, height: int = 150, sp
     cam = PinholeCamera(position=(0.4, -2.3, 1.5), look_at=(0.0, 0.0, 0.8), up=(0, 0, 1), fov_y_deg=60.0,
                         width=width, height=height)
     return ShowcaseScene("pool_fire_room", vol, cam, (room, floor), spp=spp, refraction_exaggerate=None,
-                         light_samples=4, bounces=2,
+                         light_samples=4, bounces=2, guide=True,
                          description="a 0.3 m n-heptane pool fire lighting a closed room, the only light, two "
                                      "bounces (after Pegoraro & Parker 2006, Fig. 1 left)")
 

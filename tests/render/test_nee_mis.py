@@ -85,3 +85,43 @@ def test_relative_rms_noise_of_known_variance():
     # each half has sigma 1, their mean sigma 1/sqrt(2): relative 0.0707
     assert relative_rms_noise(a, b) == pytest.approx(1 / np.sqrt(2) / 10.0, rel=0.02)
     assert relative_rms_noise(truth, truth) == 0.0
+
+
+def test_radical_inverse_and_pass_stratification():
+    from flamespec.render.qmc import PassSequence, radical_inverse
+
+    assert [radical_inverse(k, 2) for k in range(4)] == [0.0, 0.5, 0.25, 0.75]
+    assert radical_inverse(5, 3) == pytest.approx(7 / 9)          # 5 = 12 in base 3 -> 0.21 = 2/3 + 1/9
+    seq = PassSequence.for_render(0, 50, (2, 3), seed=4)
+    u = np.stack([seq.at(k).uniforms(np.arange(50)) for k in range(16)])     # (passes, pixels, cols)
+    assert np.all((u >= 0) & (u < 1))
+    # 16 = 2^4 passes: each pixel's base-2 column puts one point in each sixteenth of [0, 1)
+    strata = np.sort(np.floor(u[:, :, 0] * 16), axis=0)
+    assert np.all(strata == np.arange(16)[:, None])
+
+
+def test_quasi_random_mis_agrees_with_point_estimator():
+    """Rotated Halton light strata and cosine directions over 8 passes, 12 independent rotations (seeds): the mean
+    is the point estimator's within 4 sigma (self-absorbing emitter, near-field points, one bounce)."""
+    from flamespec.render.qmc import PassSequence
+
+    med = _cube(30.0)
+    floor = quad_mesh([-3, -3, -S / 2 - 0.02], [6, 0, 0], [0, 6, 0], albedo=0.5)
+    wall = quad_mesh([-3, 0.3, -S / 2 - 0.02], [6, 0, 0], [0, 0, 3], albedo=0.5)
+    scene = Scene([floor, wall], 3)
+    x = np.array([0.03, 0.1, 0.3, 1.0])
+    pts = np.column_stack([x, np.zeros(4), np.full(4, -S / 2 - 0.02)])
+    nrm = np.tile([0.0, 0.0, 1.0], (4, 1))
+    alb = np.full((4, 3), 0.5)
+    qmc = PathTracer(med, scene, light_samples=4, bounces=1, quasi_random=True)
+    per_seed = []
+    for seed in range(12):
+        seq = PassSequence.for_render(0, 4, (2,) * 4 + (3, 5), seed)
+        per_seed.append(np.mean([qmc.surface_radiance(pts, nrm, alb, np.random.default_rng([seed, k, 5]),
+                                                      qmc=(seq.at(k), np.arange(4))) for k in range(8)], axis=0))
+    per_seed = np.array(per_seed)
+    point = PathTracer(med, scene, light_samples=64, bounces=1, estimator="point")
+    Lp = np.stack([point.surface_radiance(pts, nrm, alb, np.random.default_rng([k, 9])) for k in range(16)])
+    m, e = per_seed.mean(axis=0), per_seed.std(axis=0, ddof=1) / np.sqrt(per_seed.shape[0])
+    m0, e0 = Lp.mean(axis=0), Lp.std(axis=0, ddof=1) / np.sqrt(Lp.shape[0])
+    assert np.all(np.abs(m - m0) <= 4 * np.hypot(e, e0)), m / m0
