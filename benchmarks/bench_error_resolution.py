@@ -29,6 +29,7 @@ example at its default resolution (64) against itself at a finer grid.
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -156,6 +157,7 @@ def examples_study(P: dict, log=print, only=None) -> dict:
         R = max(P["example_ref"], 2 * default) if P is FULL else P["example_ref"]
         kw = {}      # the registry's pool fire is one flame at every resolution (turbulence of the 64 grid)
         t0 = time.perf_counter()
+        load = os.getloadavg()
         vol = make(default, **kw)
         ref_vol = make(R, **kw)
         cam = auto_camera(ref_vol, P["example_pixels"], P["example_pixels"])
@@ -163,7 +165,8 @@ def examples_study(P: dict, log=print, only=None) -> dict:
         ref, tm_ref = render_model(ref_vol, cam, "spectral", step_fraction=0.25)
         rows.append({"example": name, "resolution": default, "reference_resolution": R, "shape": list(vol.shape),
                      "ref_shape": list(ref_vol.shape), **tm, "ref_march_s": tm_ref["march_s"],
-                     "wall_s": time.perf_counter() - t0, **metrics(XYZ, ref)})
+                     "wall_s": time.perf_counter() - t0, "load_average": [round(v, 2) for v in load],
+                     **metrics(XYZ, ref)})
         log(f"[resolution] {name:10s} res {default} vs {R}: rel L2 {rows[-1]['rel_L2']:.2e}, "
             f"mean dE00 (flame px) {rows[-1]['dE00_mean_flame']:.2f}, {rows[-1]['wall_s']:.0f} s")
     return {"pixels": P["example_pixels"], "rows": rows, "skipped": skipped}
@@ -225,7 +228,6 @@ def main(argv=None):
     benchmarks/results/example_resolution.{md,json} (merged by example name with the stored rows)."""
     import argparse
     import json
-    import os
     import sys
     from pathlib import Path
 
@@ -237,18 +239,20 @@ def main(argv=None):
     out = here / "results" / "example_resolution.json"
     stored = json.loads(out.read_text()) if out.exists() else {"pixels": FULL["example_pixels"], "rows": [],
                                                                "skipped": {}}
-    up0 = os.popen("uptime").read().strip()
     t = time.perf_counter()
     ex = examples_study(FULL, only=a.examples)
     new = {r["example"] for r in ex["rows"]}
     ex["rows"] = [r for r in stored["rows"] if r["example"] not in new] + ex["rows"]
     ex["skipped"] = {**stored.get("skipped", {}), **ex["skipped"]}
-    ex["uptime"] = {**stored.get("uptime", {}), **{n: [up0, os.popen("uptime").read().strip()] for n in new}}
+    if "note" in stored and not {r["example"] for r in stored["rows"]} <= new:
+        ex["note"] = stored["note"]
     out.write_text(json.dumps(ex, indent=1))
-    loads = "; ".join(f"{n}: {v[0].split('load average:')[-1].strip()}" for n, v in sorted(ex["uptime"].items()))
+    loads = "; ".join(f"{r['example']} {r['load_average'][0]:.1f}" for r in ex["rows"] if "load_average" in r)
     header = (f"# Grid error of each built-in example at its default resolution\n\n`python "
               f"benchmarks/bench_error_resolution.py`, last run {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} "
-              f"({time.perf_counter() - t:.0f} s). Load average at the start of each example's run: {loads}.\n")
+              f"({time.perf_counter() - t:.0f} s) on the shared 2-core machine; 1-minute load average at the start "
+              f"of each example: {loads or 'not recorded'}{'; ' + ex['note'] if ex.get('note') else ''}. The errors do not depend on "
+              f"the load, the times do.\n")
     (here / "results" / "example_resolution.md").write_text(examples_markdown(ex, header))
     print(examples_markdown(ex, header))
 
