@@ -86,3 +86,20 @@ def test_zero_kelvin_cells_are_refused_with_advice():
     v = Volume(np.zeros(3), np.ones(3), np.zeros((2, 2, 2)), C.atm, {})
     with pytest.raises(ValidationError, match="T <= 0 K"):
         build_medium(v, "spectral", OPTS)
+
+
+def test_molecule_with_no_lines_in_the_window_is_left_out_unmodelled(monkeypatch):
+    """H2O and CO2 (bundled lines 4.2-5 um) in a visible render are skipped before their HITRAN model (every
+    isotopologue's TIPS table) is built; a molecule whose lines reach the window still gets its model."""
+    from flamespec.spectra import bundled
+
+    built = []
+    real = bundled.species_model
+    monkeypatch.setattr(bundled, "species_model", lambda name: built.append(name) or real(name))
+    fields = {"H2O": np.full((2, 2, 2), 1e23), "CO2": np.full((2, 2, 2), 1e23), "soot": np.full((2, 2, 2), 1e-6)}
+    sp = scene_spectra(fields, 300.0, 2000.0, 101325.0, 1.0, SpectralOptions(bins=8))
+    assert sp.names == ("soot",) and built == []
+    assert "no lines in 360-830 nm" in sp.skipped["H2O"] and "no lines in 360-830 nm" in sp.skipped["CO2"]
+    sp = scene_spectra({"CO2": np.full(3, 1e23)}, 300.0, 2000.0, 101325.0, 1.0,
+                       SpectralOptions(bins=8, wavelength_range=(4.1e-6, 4.3e-6)))
+    assert built == ["CO2"] and sp.names == ("CO2",)
