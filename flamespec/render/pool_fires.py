@@ -141,7 +141,6 @@ def fractal_noise(shape, spacing, integral_scale, seed: int = 0, exponent: float
     return f
 
 
-
 def _evaluate_spectrum(spec, fine, shape) -> np.ndarray:
     """The real field of the half spectrum ``spec`` (``rfftn`` on the grid ``fine``) at the voxel centres of a
     grid ``shape`` over the same (periodic) box: ``(1/N) Re sum_k c_k F_k exp(2 pi i k.xi / n)`` with ``xi`` the
