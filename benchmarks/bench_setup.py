@@ -93,9 +93,9 @@ class Version:
         return self.tables.SpectralOptions(bins=bins)
 
 
-def timed(fn):
+def timed(fn, *args):
     t, c = time.perf_counter(), time.process_time()
-    out = fn()
+    out = fn(*args)
     return time.perf_counter() - t, time.process_time() - c, out
 
 
@@ -134,28 +134,28 @@ def run_scene(versions, res, scene, repeat):
     for _ in range(repeat):
         for v in versions:
             opts = v.options()
-            w_vol, c_vol, vol = timed(lambda: v.pool_fire(res))
+            w_vol, c_vol, vol = timed(v.pool_fire, res)
             keep(v.label, "volume", w_vol, c_vol)
-            w, c, noise = timed(lambda: v.noise(vol))
+            w, c, noise = timed(v.noise, vol)
             keep(v.label, "noise", w, c)
-            w, c, _ = timed(lambda: v.rebuild(vol))
+            w, c, _ = timed(v.rebuild, vol)
             keep(v.label, "volume checks", w, c)
             seed_w = seed_c = 0.0
             if lines:
-                seed_w, seed_c, vol = timed(lambda: v.seed_na(vol))
+                seed_w, seed_c, vol = timed(v.seed_na, vol)
                 keep(v.label, "seed Na", seed_w, seed_c)
-            w, c, fields = timed(lambda: v.absorber_fields(vol))
+            w, c, fields = timed(v.absorber_fields, vol)
             keep(v.label, "absorber fields", w, c)
-            w, c, _ = timed(lambda: v.scene_spectra(vol, fields, opts))
+            w, c, _ = timed(v.scene_spectra, vol, fields, opts)
             keep(v.label, "tables", w, c)
-            del fields
-            w_med, c_med, med = timed(lambda: v.medium(vol, mode, opts))
+            fields = None
+            w_med, c_med, med = timed(v.medium, vol, mode, opts)
             keep(v.label, "medium", w_med, c_med)
-            w_maj, c_maj, med = timed(lambda: med.with_majorant(8))
+            w_maj, c_maj, med = timed(med.with_majorant, 8)
             keep(v.label, "majorant", w_maj, c_maj)
             keep(v.label, "set-up", w_vol + seed_w + w_med + w_maj, c_vol + seed_c + c_med + c_maj)
             results[v.label] = (noise, med)
-            del vol, med, noise
+            vol = med = noise = fields = None
     first = versions[0].label
     diffs = {v.label: (rel_diff(results[v.label][0], results[first][0]),
                        medium_diff(results[v.label][1], results[first][1]),
