@@ -50,7 +50,10 @@ def register(sub) -> None:
     p.add_argument("--example", metavar="NAME", help="render a built-in flame instead of a scene file")
     p.add_argument("--list-examples", action="store_true", help="list the built-in flames")
     p.add_argument("--lineup", nargs="+", metavar="EL",
-                   help="seeded flames of these metals side by side (the paper's Fig. 5), common adaptation")
+                   help="seeded flames of these metals side by side (the paper's Fig. 5)")
+    p.add_argument("--lineup-adaptation", choices=("each", "shared"), default="each",
+                   help="lineup display: each flame as a viewer adapted to it sees it (default), or one adaptation "
+                        "for all (compares their brightness: the Na flame outshines the others by 10-1000x)")
     p.add_argument("-o", "--output", metavar="EXR", help="OpenEXR output (linear XYZ, float32)")
     p.add_argument("--png", metavar="PNG", help="PNG output (display sRGB)")
     p.add_argument("--resolution", type=int, metavar="N", help="grid cells along the longest axis (built-in flames; "
@@ -287,7 +290,7 @@ def _write_all(exr, png, XYZ, rgb, meta, extra, title) -> None:
 
 
 def _lineup(args, exr, png, log, budget: Budget) -> int:
-    """Seeded flames side by side (same camera, same adaptation): the paper's Figure 5."""
+    """Seeded flames side by side (same camera; one adaptation per flame, or shared): the paper's Figure 5."""
     ropt = _with(RenderOptions(), _overrides(args, RenderOptions))
     disp = _with(DisplayOptions(), _overrides(args, DisplayOptions))
     size = _with(CameraSpec(width=96, height=192), _overrides(args, CameraSpec))
@@ -302,8 +305,10 @@ def _lineup(args, exr, png, log, budget: Budget) -> int:
         images.append(res.XYZ)
         refs += res.references
     XYZ = np.concatenate(images, axis=1)
-    rgb = display(XYZ, disp)
+    each = args.lineup_adaptation == "each"
+    rgb = np.concatenate([display(img, disp) for img in images], axis=1) if each else display(XYZ, disp)
     meta = {"scene": "lineup " + " ".join(args.lineup), "flamespec_version": __version__,
+            "display_adaptation": f"{disp.adaptation}, " + ("each flame its own" if each else "shared by all"),
             "references": citation_line(refs)}
     _write_all(exr, png, XYZ, rgb, meta, None, meta["scene"])
     written = [str(p) for p in (exr, png) if p is not None]
