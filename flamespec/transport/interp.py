@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["voxel_coordinate", "axis_cell", "upper_node", "lerp", "mix", "mix_bound", "trilinear", "trilinear_field",
+__all__ = ["voxel_coordinate", "axis_cell", "upper_node", "lerp", "mix", "mix_bound", "node_weights", "node_pair", "node_sum", "trilinear", "trilinear_field",
            "grid_cells", "table_inverse_spacing", "table_fraction", "table_position", "table_guess", "table_interval", "table_grid_map",
            "TABLE_GRID_GENERAL", "TABLE_GRID_UNIFORM_T", "TABLE_GRID_UNIFORM_INV_T"]
 
@@ -86,6 +86,25 @@ def mix_bound(acc, w, a, b):
     """Upper bound of :func:`mix` ``(acc, w, a, b, f)`` for every ``f`` in [0, 1] and ``w >= 0``:
     ``acc + w max(a, b)`` (a linear interpolation stays within its end values)."""
     return acc + w * np.maximum(a, b)
+
+
+def node_weights(w, f, s):
+    """The weights ``(s w (1-f), s w f)`` of the two table nodes in ``s * mix(0, w, a, b, f)``: a sample's
+    absorber weight ``w``, table fraction ``f`` and a scale ``s`` (the segment length, so the channel loop gets
+    optical depths and emitted radiance directly; P&P eqs. 3-4), computed once per sample instead of per channel."""
+    sw = s * w
+    return sw * (1.0 - f), sw * f
+
+
+def node_pair(ga, gb, a, b):
+    """``ga a + gb b``: :func:`node_sum` of a first absorber (nothing summed before it)."""
+    return ga * a + gb * b
+
+
+def node_sum(acc, ga, gb, a, b):
+    """``acc + ga a + gb b``: the two table nodes ``a``, ``b`` with their weights from :func:`node_weights`
+    (equal to ``acc + s mix(0, w, a, b, f)`` up to rounding)."""
+    return acc + ga * a + gb * b
 
 
 def trilinear(v000, v100, v010, v110, v001, v101, v011, v111, fx, fy, fz):

@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 __all__ = ["phi", "phi_series", "phi_closed", "exp_neg", "exp_phi", "segment_transmittance", "segment_source",
-           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "is_thin", "segment_end", "segment_midpoint",
+           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "segment_end", "segment_midpoint",
            "add_background", "TAU_SERIES"]
 
 #: Below this optical depth :func:`phi` uses its Taylor series (8 terms, truncation error < tau^8/9! <
@@ -191,11 +191,19 @@ def segment_update(L, T_acc, kappa, j, ds):
 def segment_update_series(L, T_acc, kappa, j, ds):
     """:func:`segment_update` for a segment known to be thin (``kappa ds < TAU_SERIES``): ``p = phi_series(tau)``
     and ``exp(-tau) = 1 - tau p`` (within ~1 ulp of ``exp(-tau)``: ``tau p <= 1/32``), no exponential (P&P eq. 3).
-    The kernels' many-channel loop uses it on samples whose optical-depth bound :func:`is_thin` holds for every
-    channel (branch-free, so the loop vectorises); the reference is :func:`segment_update` (agreement tested)."""
+    The kernels' many-channel loop uses its form :func:`segment_update_optical` on samples whose optical-depth
+    bound :func:`is_thin` holds for every channel (branch-free, so the loop vectorises); the reference is
+    :func:`segment_update` (agreement tested)."""
     tau = kappa * ds
     p = phi_series(tau)
     return segment_accumulate(L, T_acc, j, ds, p, 1.0 - tau * p)
+
+
+def segment_update_optical(L, T_acc, tau, jds):
+    """:func:`segment_update_series` given the segment's optical depth ``tau = kappa ds`` and emitted radiance
+    ``jds = j ds`` (thin: ``tau < TAU_SERIES``): ``(L + T_acc jds phi(tau), T_acc (1 - tau phi(tau)))`` (P&P eq. 3)."""
+    p = phi_series(tau)
+    return segment_accumulate(L, T_acc, jds, 1.0, p, 1.0 - tau * p)
 
 
 def is_thin(kappa_bound, ds):

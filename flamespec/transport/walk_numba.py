@@ -30,11 +30,12 @@ from numba import prange
 
 from flamespec.transport.fastexp import FASTMATH, exp_phi_fast
 from flamespec.transport.grid import ray_at, slab_axis
-from flamespec.transport.interp import axis_cell, mix, mix_bound, table_interval, trilinear, upper_node, voxel_coordinate
+from flamespec.transport.interp import (axis_cell, mix, mix_bound, node_pair, node_sum, node_weights, table_interval, trilinear,
+                                       upper_node, voxel_coordinate)
 from flamespec.transport.kernels import Spec, default_factory
 from flamespec.transport.majorant import block_exit, block_of, skip_to
 from flamespec.transport.rte import (add_background, is_thin, segment_end, segment_midpoint, segment_update,
-                                    segment_update_series, segment_update_thin)
+                                    segment_update_optical, segment_update_thin)
 from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
 
 __all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "walk_kernel"]
@@ -360,7 +361,8 @@ def _channels_update_py(ktab, etab, kb, wa, it, ft, seg, kap, jj, L, Tc, t_min, 
     exactly 0, as the reference's skipped term.  From ``VECTOR_MIN_CHANNELS`` channels on, a sample without
     extra extinction whose optical-depth bound (``kb``, :func:`flamespec.transport.interp.mix_bound`) is thin
     for every channel (:func:`flamespec.transport.rte.is_thin`) takes the exponential-free
-    :func:`flamespec.transport.rte.segment_update_series` (the identity of the three-channel path)."""
+    :func:`flamespec.transport.rte.segment_update_optical` (the identity of the three-channel path), the last
+    absorber's node weights times the segment length computed once (:func:`flamespec.transport.interp.node_weights`)."""
     nC = kap.shape[0]
     last = wa.shape[0] - 1
     for a in range(last):
@@ -380,19 +382,22 @@ def _channels_update_py(ktab, etab, kb, wa, it, ft, seg, kap, jj, L, Tc, t_min, 
         for a in range(last + 1):
             bound = mix_bound(bound, wa[a], kb[a, it], kb[a, it + 1])
         if ws == 0.0 and is_thin(bound, seg):
+            # per-sample node weights times the segment length: the loop gets tau_c and j_c ds directly
+            g0, g1 = node_weights(w, ft, seg)
+            e0, e1, es = g0, g1, seg
+            if not emission:
+                e0, e1, es = 0.0, 0.0, 0.0
             if last == 0:
                 for c in range(nC):  # vectorised, no exponential
-                    L[c], Tc[c] = segment_update_series(L[c], Tc[c], _channel_kappa(0.0, w, ktab, last, it, c, ft,
-                                                                                    ws, sig),
-                                                        _channel_emission(0.0, w, etab, last, it, c, ft, emission),
-                                                        seg)
+                    L[c], Tc[c] = segment_update_optical(L[c], Tc[c], node_pair(g0, g1, ktab[0, it, c],
+                                                                                ktab[0, it + 1, c]),
+                                                         node_pair(e0, e1, etab[0, it, c], etab[0, it + 1, c]))
                     n_open += Tc[c] >= t_min
             else:
                 for c in range(nC):
-                    L[c], Tc[c] = segment_update_series(L[c], Tc[c], _channel_kappa(kap[c], w, ktab, last, it, c, ft,
-                                                                                    ws, sig),
-                                                        _channel_emission(jj[c], w, etab, last, it, c, ft, emission),
-                                                        seg)
+                    L[c], Tc[c] = segment_update_optical(
+                        L[c], Tc[c], node_sum(kap[c] * seg, g0, g1, ktab[last, it, c], ktab[last, it + 1, c]),
+                        node_sum(jj[c] * es, e0, e1, etab[last, it, c], etab[last, it + 1, c]))
                     n_open += Tc[c] >= t_min
         elif last == 0:
             for c in range(nC):  # vectorised (no libm call)

@@ -50,3 +50,20 @@ def test_numba_channel_loop_agrees_with_numpy_on_thin_and_thick_media(scale, n_a
     a = march_numba(med, o, d, offsets=u, t_min_transmittance=0.0, skip_empty=False)
     b = march_numpy(med, o, d, offsets=u)
     assert np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)) < 1e-13
+
+
+def test_optical_form_and_node_weights_equal_the_reference_formulas():
+    rng = np.random.default_rng(3)
+    n = 100000
+    tau = rng.random(n) * rte.TAU_SERIES
+    L, T, j, ds = rng.random(n), rng.random(n), rng.random(n), 0.01
+    a = rte.segment_update_optical(L, T, tau, j * ds)
+    b = rte.segment_update(L, T, tau / ds, j, ds)
+    for x, y in zip(a, b):
+        assert np.max(np.abs(x - y) / np.abs(y)) < 1e-15
+    w, f, ka, kb, acc = rng.random(n), rng.random(n), rng.random(n), rng.random(n), rng.random(n)
+    g0, g1 = interp.node_weights(w, f, ds)
+    ref = ds * interp.mix(0.0, w, ka, kb, f)
+    assert np.max(np.abs(interp.node_pair(g0, g1, ka, kb) - ref) / ref) < 1e-15
+    ref = acc * ds + ds * interp.mix(0.0, w, ka, kb, f)
+    assert np.max(np.abs(interp.node_sum(acc * ds, g0, g1, ka, kb) - ref) / ref) < 1e-15
