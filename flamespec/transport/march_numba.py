@@ -19,7 +19,11 @@ one loop), the table fraction is a multiplication by the interval's precomputed 
 (:func:`flamespec.transport.interp.table_inverse_spacing`), the phi series is evaluated in Estrin's scheme
 and ``fastmath={"contract", "arcp"}`` (FMA and multiplication by reciprocals only); error_model="numpy" (no zero-division checks, which
 block vectorisation; no division by zero occurs); two-level empty-space skipping (blocks of ``COARSEN^3``
-majorant blocks first); blocks of ``RAY_BLOCK`` neighbouring rays handed to threads dynamically; in the
+majorant blocks first); rays visited in the order of their entry voxel
+(:func:`flamespec.transport.ray_order.locality_order`: the fields' cache lines reused by neighbours) in blocks
+of ``RAY_BLOCK`` handed to threads dynamically; from ``VECTOR_MIN_CHANNELS`` channels on, a sample thin in every
+channel (a per-node kappa bound, :attr:`flamespec.transport.medium.MediumTables.kappa_node_max`) takes the
+exponential-free series update with the node weights times the segment length formed once; in the
 three-channel path, thin segments (``tau < TAU_SERIES``) take ``exp(-tau) = 1 - tau phi(tau)`` from the phi
 series instead of calling libm (:func:`flamespec.transport.rte.segment_update_thin`; within ~1 ulp; 512^2
 pool-fire XYZ march 2.43 -> 1.94 s on a 2-core machine, where nearly every soot segment is thin).
