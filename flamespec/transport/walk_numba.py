@@ -68,8 +68,10 @@ def _walk(o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T
     n_channels = out_L.shape[1]
     for rb in prange(n_blocks):
         cc, wa, kap, jj = _scratch(F, n_channels)
-        _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap,
-                    jj)
+        # rb is uint64 under prange and int64 in the serial variant: one int64 signature, so the block walk (the
+        # costliest compile of a cold start) is compiled once for both
+        _walk_block(np.int64(rb), o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc,
+                    wa, kap, jj)
 
 
 def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap, jj):
