@@ -200,6 +200,7 @@ def _spawn(args: list[str], env=None) -> dict:
 def run(quick: bool = False, numpy_row_stride: int | None = None, log=print) -> dict:
     res, W = (64, 128) if quick else (256, 512)
     stride = numpy_row_stride or 16
+    load_before = [round(v, 2) for v in os.getloadavg()]
     log(f"[paper] compile time (fresh numba cache) ...")
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
@@ -217,6 +218,7 @@ def run(quick: bool = False, numpy_row_stride: int | None = None, log=print) -> 
             runs.append(r)
     result = {"quick": quick, "machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
               "compile": comp, "runs": runs, "resolution": res, "image": [W, W], "numpy_row_stride": stride,
+              "load_average": {"before": load_before, "after": [round(v, 2) for v in os.getloadavg()]},
               "paper": "Pegoraro & Parker 2006, §5: 40-80 s per 512x512 frame, 256^3-class grids, dual Xeon 3 GHz"}
     suffix = "_quick" if quick else ""
     RESULTS.mkdir(parents=True, exist_ok=True)
@@ -230,7 +232,9 @@ def markdown(result: dict) -> str:
     W, H = result["image"]
     lines = [f"## The paper's setting ({W}x{H}, 1 spp, step 1/2 voxel)", "",
              f"Machine: {m['cpu']}, {m['cores']} cores (numba threads {m['numba_threads']}); numpy {m['numpy']}, "
-             f"numba {m['numba']}, Python {m['python']}. Date {result['date']}.", "",
+             f"numba {m['numba']}, Python {m['python']}. Date {result['date']}."
+             + (f" Load average (1, 5, 15 min) before {result['load_average']['before']}, after "
+                f"{result['load_average']['after']}." if "load_average" in result else ""), "",
              f"Paper: {result['paper']}.", "",
              f"numba compile from an empty cache: first call {result['compile']['first_call_s']:.1f} s "
              f"(import {result['compile']['import_s']:.2f} s); kernels then load from numba's disk cache "
