@@ -65,7 +65,12 @@ def make_volume(scene: str, resolution: int):
     if scene == "pool-fire":
         return flames.pool_fire(resolution)
     if scene == "na-soot":
-        return flames.seeded_flame("Na", resolution, soot=True)
+        # the laminar resolution counts cells per 1.5 flame lengths and the box is 2.5 L_f tall: this many cells
+        # per 1.5 L_f put `resolution` cells along the box's vertical (the paper's 256^3-class grid at 256)
+        from flamespec.render.laminar_flames import DEFAULT_HEIGHT_FLAME_LENGTHS, RESOLUTION_FLAME_LENGTHS
+
+        per = int(round(resolution * RESOLUTION_FLAME_LENGTHS / DEFAULT_HEIGHT_FLAME_LENGTHS))
+        return flames.seeded_flame("Na", per, soot=True)
     raise ValueError(scene)
 
 
