@@ -203,10 +203,10 @@ def pool_fire_floor(resolution: int = 48, width: int = 200, height: int = 150, s
     back = quad_mesh([-4.0, 2.5, 0.0], [8.0, 0, 0], [0, 0, 4.0], albedo=(0.5, 0.5, 0.5), name="back wall")
     cam = PinholeCamera(position=(0.0, -3.6, 1.3), look_at=(0.0, 0.0, 0.7), up=(0, 0, 1), fov_y_deg=45.0,
                         width=width, height=height)
-    # a learned guide for the BSDF ray: the wall's bounce light from the floor under the fire (160x120, 2 x 8
-    # passes: relative noise per pass 1.00 -> 0.69, same CPU per pass, 6 s pre-pass)
+    # guide off: at 640x480 (2 x 5 passes) it measured worse (41 % vs 31 % in 180 s), though better at 160x120 and
+    # 320x240 (noise per pass 1.0 -> 0.7); bench_showcase, results/showcase.md run 4
     return ShowcaseScene("pool_fire_floor", vol, cam, (floor, back), spp=spp, refraction_exaggerate=None,
-                         light_samples=4, bounces=1, guide=True,
+                         light_samples=4, bounces=1, guide=False,
                          description="a 0.3 m n-heptane pool fire lighting a floor and a wall, the only light "
                                      "(Pegoraro & Parker 2006, Fig. 1 middle)")
 
@@ -223,7 +223,7 @@ def pool_fire_room(resolution: int = 48, width: int = 200, height: int = 150, sp
     cam = PinholeCamera(position=(0.4, -2.3, 1.5), look_at=(0.0, 0.0, 0.8), up=(0, 0, 1), fov_y_deg=60.0,
                         width=width, height=height)
     return ShowcaseScene("pool_fire_room", vol, cam, (room, floor), spp=spp, refraction_exaggerate=None,
-                         light_samples=4, bounces=2, guide=True,
+                         light_samples=4, bounces=2, guide=False,
                          description="a 0.3 m n-heptane pool fire lighting a closed room, the only light, two "
                                      "bounces (after Pegoraro & Parker 2006, Fig. 1 left)")
 

@@ -122,3 +122,13 @@ def test_guided_closed_room_conserves_energy():
     mean, err = flux.mean(axis=0), flux.std(axis=0) / np.sqrt(n)
     assert np.all(np.abs(mean - expected) < 4 * err), (mean / expected, err / expected)
     assert np.all(err / expected < 0.05)
+
+
+def test_showcase_guided_tracer_has_a_learned_guide():
+    from flamespec.render.showcase import ShowcaseScene
+
+    cam = PinholeCamera((0.0, -0.6, 0.2), (0.0, 0.1, 0.0), (0, 0, 1), 70.0, 16, 12)
+    base = PathTracer(_cube(30.0), _scene(), light_samples=2, bounces=1)
+    assert ShowcaseScene("plain", None, cam).guided(base) is base
+    g = ShowcaseScene("guided", None, cam, guide=True).guided(base, seed=2).guide
+    assert g is not None and np.all(np.isclose(g.prob.sum(axis=1), 1.0))
