@@ -9,7 +9,9 @@ image and of the displayed image against a finer reference), per flame:
 
 * rows ``tau``: tau_threshold in THRESHOLDS and refinement off, refine_resolution at today's 0.1;
 * rows ``res``: refine_resolution in RESOLUTIONS at today's tau_threshold 0.01;
-* reference: tau_threshold REF_TAU (1e-3), refine_resolution 0.1 (the finest setting of both sweeps).
+* rows ``bands``: ``tau_threshold_bands`` (band-system lines only) in BAND_THRESHOLDS, atoms at 0.01;
+* reference: tau_threshold REF_TAU (1e-3) for every line, refine_resolution 0.1 (the finest setting of the sweeps);
+  ``--ref-tau`` takes a larger one where 1e-3 does not fit (Sr: 154,500 channels, > 12 GB of tables).
 
 Same camera, pixels and jitter seed in every row (spectral mode, 80 display bins, numba, step 1/2 voxel), so a
 row's error is that of its refinement setting alone.  Each row records ``os.getloadavg()`` (the machine is shared).
@@ -31,6 +33,7 @@ FLAMES = ("na-flame", "li-flame", "ca-flame", "sr-flame")
 REF_TAU = 1e-3
 THRESHOLDS = (0.01, 0.03, 0.1, 0.3, 1.0, None)     # None: refinement off
 RESOLUTIONS = (0.2, 0.5)                            # 0.1 is the tau = 0.01 row
+BAND_THRESHOLDS = (0.1, 1.0)                        # tau_threshold_bands, atoms at tau_threshold 0.01
 TODAY = dict(tau_threshold=0.01, refine_resolution=0.1)
 
 
@@ -40,6 +43,8 @@ def render_refined(volume, camera, **spectral):
     from flamespec.render.assemble import build_medium
     from flamespec.transport.march import render_image
 
+    if "tau_threshold" in spectral and "tau_threshold_bands" not in spectral:
+        spectral = {**spectral, "tau_threshold_bands": spectral["tau_threshold"]}    # one threshold for all lines
     t0 = time.perf_counter()
     c0 = time.process_time()
     medium, spectra = build_medium(volume, "spectral", SpectralOptions(**spectral))
@@ -59,13 +64,13 @@ def _load() -> list[float]:
 
 
 def _row_key(r):
-    return (r["flame"], r["set"], r["label"])
+    return (r["flame"], r["set"], r["label"], r.get("reference", ""))
 
 
 def _save(rows: list[dict], meta: dict) -> None:
     import fcntl
 
-    path = RESULTS / "refinement.json"
+    path = Path(meta.get("json", RESULTS / "refinement.json"))
     with open("/tmp/flamespec-bench-refinement.lock", "w") as lock:     # two processes may run different flames
         fcntl.flock(lock, fcntl.LOCK_EX)
         _merge(path, rows, meta)
@@ -75,14 +80,14 @@ def _merge(path: Path, rows: list[dict], meta: dict) -> None:
     old = json.loads(path.read_text()) if path.exists() else {"rows": []}
     merged = {_row_key(r): r for r in old.get("rows", [])}
     merged.update({_row_key(r): r for r in rows})
-    out = {**old.get("meta", {}), **meta}
+    out = {**old.get("meta", {}), **{k: v for k, v in meta.items() if k != "json"}}
     data = {"meta": out, "rows": list(merged.values())}
     path.write_text(json.dumps(data, indent=1))
-    (RESULTS / "refinement.md").write_text(markdown(data))
+    path.with_suffix(".md").write_text(markdown(data))
 
 
 def study(flame: str, resolution: int, pixels: int, rows: list, meta: dict, log=print, ref_tau: float = REF_TAU,
-          resolutions=RESOLUTIONS) -> None:
+          resolutions=RESOLUTIONS, bands=BAND_THRESHOLDS, sets=("tau", "res", "bands")) -> None:
     from bench_error import metrics
 
     from flamespec.render.flames import EXAMPLES
@@ -93,7 +98,8 @@ def study(flame: str, resolution: int, pixels: int, rows: list, meta: dict, log=
     render_refined(vol, cam, refine=False)          # warm: kernels, catalogue, species models
     load = _load()
     ref, tm_ref = render_refined(vol, cam, tau_threshold=ref_tau, refine_resolution=0.1)
-    base = {"flame": flame, "resolution": resolution, "shape": list(vol.shape), "pixels": pixels}
+    base = {"flame": flame, "resolution": resolution, "shape": list(vol.shape), "pixels": pixels,
+            "reference": f"tau {ref_tau:g}"}
     rows.append({**base, "set": "reference", "label": f"tau {ref_tau:g}", "tau_threshold": ref_tau,
                  "refine_resolution": 0.1, **tm_ref, "load_before": load, "load_after": _load(),
                  **metrics(ref, ref)})
@@ -105,10 +111,13 @@ def study(flame: str, resolution: int, pixels: int, rows: list, meta: dict, log=
             for t in reversed(THRESHOLDS) if t is None or t > ref_tau]
     todo += [("res", f"res {r:g}", dict(tau_threshold=TODAY["tau_threshold"], refine_resolution=r))
              for r in sorted(resolutions, reverse=True)]
-    for kind, label, kw in todo:
+    todo += [("bands", f"bands tau {t:g}", dict(tau_threshold=TODAY["tau_threshold"], tau_threshold_bands=t,
+                                                 refine_resolution=0.1)) for t in sorted(bands, reverse=True)]
+    for kind, label, kw in (t for t in todo if t[0] in sets):
         load = _load()
         XYZ, tm = render_refined(vol, cam, **kw)
         row = {**base, "set": kind, "label": label, "tau_threshold": kw.get("tau_threshold"),
+               "tau_threshold_bands": kw.get("tau_threshold_bands", kw.get("tau_threshold")),
                "refine_resolution": kw.get("refine_resolution"), **tm, "load_before": load, "load_after": _load(),
                **metrics(XYZ, ref)}
         rows.append(row)
@@ -125,20 +134,26 @@ def markdown(data: dict) -> str:
              f"{m.get('resolution', '')}, {m.get('pixels', '')}x{m.get('pixels', '')} pixels, spectral mode, 80 "
              f"display bins, numba, step 1/2 voxel, seed 0; reference: each flame's `reference` row (tau_threshold "
              f"{REF_TAU:g} where it runs, else the smallest that does; refine_resolution 0.1). `tau` rows: "
-             "tau_threshold swept at refine_resolution 0.1 (today's defaults: tau 0.01, res 0.1); `res` rows: refine_resolution at tau 0.01. rel L2 of the XYZ "
-             "image; CIEDE2000 of the displayed images (adapted to the reference's mean luminance) over all pixels "
-             "and over the flame pixels (Y > 1e-3 max). Times are wall seconds on a shared 2-core machine: the "
-             "1-minute load average before each row is beside it. `refined` = lines resolved per absorber.", "",
-             "| flame | setting | channels | refined lines | tables [s] | march [s] | rel L2 (XYZ) | mean dE00 | "
-             "mean dE00 (flame px) | max dE00 | load |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    order = {"reference": 0, "tau": 1, "res": 2}
+             "tau_threshold swept for every line at refine_resolution 0.1 (the defaults before issue 14: tau "
+             "0.01, res 0.1); `res` rows: refine_resolution at tau 0.01; `bands` rows: `tau_threshold_bands` "
+             "(band-system lines) with the atoms at 0.01 (the default since issue 14: 0.3). rel L2 of the XYZ "
+             "image; CIEDE2000 of the displayed images (adapted to the reference's mean luminance) over all "
+             "pixels and over the flame pixels (Y > 1e-3 max). Times are wall seconds on a shared 2-core machine: "
+             "the 1-minute load average before each row is beside it. `refined lines` = lines resolved, per "
+             "absorber.", "",
+             "| flame | reference | setting | channels | refined lines | tables [s] | march [s] | rel L2 (XYZ) | "
+             "mean dE00 | mean dE00 (flame px) | max dE00 | load |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    order = {"reference": 0, "tau": 1, "res": 2, "bands": 3}
     rows = sorted(data["rows"], key=lambda r: (FLAMES.index(r["flame"]) if r["flame"] in FLAMES else 9,
-                                               order[r["set"]], -(r["tau_threshold"] or 1e9) if r["set"] == "tau"
+                                               r.get("reference", ""), order[r["set"]],
+                                               -(r["tau_threshold"] or 1e9) if r["set"] == "tau"
+                                               else -(r.get("tau_threshold_bands") or 0) if r["set"] == "bands"
                                                else -(r["refine_resolution"] or 0)))
     for r in rows:
         refd = ", ".join(f"{n} {v[2]}" for n, v in r["absorbers"].items() if v[2])
-        lines.append(f"| {r['flame']} | {r['label']}{' (today)' if r['label'] == 'tau 0.01' else ''} | "
-                     f"{r['channels']} | {refd or '0'} | {r['table_s']:.1f} | {r['march_s']:.1f} | "
+        lines.append(f"| {r['flame']} | {r.get('reference', '')} | {r['label']} | {r['channels']} | {refd or '0'} | "
+                     f"{r['table_s']:.1f} | {r['march_s']:.1f} | "
                      f"{r['rel_L2']:.2e} | {r['dE00_mean']:.3f} | {r['dE00_mean_flame']:.3f} | "
                      f"{r['dE00_max']:.2f} | {r['load_before'][0]:.1f} |")
     lines.append("")
@@ -157,12 +172,17 @@ def main(argv=None):
                     help="reference tau_threshold (1e-3 refines 2,268 CaOH / 3,480 SrOH lines: 87k / 155k channels, "
                          "12 GB of tables for Sr at 1024 T nodes)")
     ap.add_argument("--resolutions", type=float, nargs="*", default=list(RESOLUTIONS))
+    ap.add_argument("--bands", type=float, nargs="*", default=list(BAND_THRESHOLDS),
+                    help="tau_threshold_bands rows (atoms at 0.01)")
+    ap.add_argument("--json", default=str(RESULTS / "refinement.json"), help="rows merged into this file (+ .md)")
+    ap.add_argument("--sets", nargs="*", default=["tau", "res", "bands"])
     a = ap.parse_args(argv)
     meta = {"resolution": a.resolution, "pixels": a.pixels, "host": f"{socket.gethostname()}, {os.cpu_count()} CPUs",
-            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
+            "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "json": a.json}
     rows: list[dict] = []
     for f in a.flames:
-        study(f, a.resolution, a.pixels, rows, meta, ref_tau=a.ref_tau, resolutions=a.resolutions)
+        study(f, a.resolution, a.pixels, rows, meta, ref_tau=a.ref_tau, resolutions=a.resolutions,
+              bands=a.bands, sets=a.sets)
 
 
 if __name__ == "__main__":

@@ -90,6 +90,13 @@ class SpectralOptions:
     cull_epsilon : relative line-culling bound (None or 0: keep every line that reaches the grid)
     refine : resolve optically thick lines on a fine local grid
     tau_threshold : line-centre optical depth (along the longest path) above which a line is resolved
+    tau_threshold_bands : the same for the rotational lines of band systems ("CaOH", "SrOH", "CH", ...): 10^4
+        lines per system, thin on average over a bin, well served by their bin averages (atomic lines are not:
+        refinement off costs the Na and Li flames 18-19 % rel L2).  benchmarks/results/refinement.md (grid 32,
+        48x48 px): at 0.3 the Ca flame has 167 channels (0.01: 14,050) and 0.27 % rel L2, max dE00 0.24 against
+        tau 1e-3 everywhere (86,781 channels); the Sr flame 374 channels (0.01: 31,653), 0.50 % / max dE00 0.36
+        against 0.01 everywhere; 1.0 gives 153 / 161 channels but Sr max dE00 0.73.  At the examples' grid 64
+        the Ca / Sr flames carry 199 / 256 channels (0.01: 14,050 / 30,440) and 2.5-3.5 s of tables (74 / 113 s)
     refine_resolution : core spacing of the refined grid as a fraction of the line's Voigt HWHM
     n_temperatures : table nodes for the emission (uniform in 1/T)
     n_temperatures_lines : nodes on which line cross-sections are evaluated (uniform in 1/T)
@@ -105,6 +112,7 @@ class SpectralOptions:
     cull_epsilon: float | None = 1e-4
     refine: bool = True
     tau_threshold: float = 0.01
+    tau_threshold_bands: float = 0.3
     refine_resolution: float = 0.1
     n_temperatures: int = 1024
     n_temperatures_lines: int = 48
@@ -131,6 +139,7 @@ class SpectralOptions:
             object.__setattr__(self, "cull_epsilon", eps if eps > 0 else None)
         require_bool("refine", self.refine)
         require_number("tau_threshold", self.tau_threshold, 0.0, None, lo_open=True)
+        require_number("tau_threshold_bands", self.tau_threshold_bands, 0.0, None, lo_open=True)
         require_number("refine_resolution", self.refine_resolution, 0.0, 10.0, lo_open=True)
         require_int("n_temperatures", self.n_temperatures, 2, 1 << 16)
         require_int("n_temperatures_lines", self.n_temperatures_lines, 2, 1 << 12)
@@ -466,7 +475,8 @@ def scene_spectra(fields: dict[str, np.ndarray], T_min: float, T_max: float, pre
         refined[name] = 0
         if options.refine and kind != "chemiluminescence":     # kappa = 0: nothing optically thick to resolve
             column = float(np.max(w)) * float(path_length)
-            ref = suggest_refinement(ld, column, options.tau_threshold)
+            tau_th = options.tau_threshold_bands if kind == "band" else options.tau_threshold
+            ref = suggest_refinement(ld, column, tau_th)
             if np.any(ref.needs):
                 sel = ref.needs
                 grid = refine_around_lines(grid, ld.wavelength[sel], ref.width[sel], ref.half_extent[sel],
