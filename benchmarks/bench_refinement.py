@@ -33,7 +33,7 @@ FLAMES = ("na-flame", "li-flame", "ca-flame", "sr-flame")
 REF_TAU = 1e-3
 THRESHOLDS = (0.01, 0.03, 0.1, 0.3, 1.0, None)     # None: refinement off
 RESOLUTIONS = (0.2, 0.5)                            # 0.1 is the tau = 0.01 row
-BAND_THRESHOLDS = (0.1, 1.0)                        # tau_threshold_bands, atoms at tau_threshold 0.01
+BAND_THRESHOLDS = (0.1, 0.3, 1.0)                   # tau_threshold_bands, atoms at tau_threshold 0.01
 TODAY = dict(tau_threshold=0.01, refine_resolution=0.1)
 
 
@@ -127,6 +127,39 @@ def study(flame: str, resolution: int, pixels: int, rows: list, meta: dict, log=
             f"{row['dE00_max']:.2f}, load {load}")
 
 
+def against_old(flame: str, resolution: int, pixels: int, bands, log=print) -> list[dict]:
+    """``--against-old``: tau_threshold_bands rows against the old default (tau 0.01 for every line), with the
+    pixel and luminance of the largest CIEDE2000 and the count of pixels above 1 (docs/benchmarks.md §2)."""
+    import colour
+    import numpy as np
+    from bench_error import _lab, metrics
+
+    from flamespec.render.display import display_image
+    from flamespec.render.flames import EXAMPLES
+    from flamespec.render.pipeline import auto_camera
+
+    vol = EXAMPLES[flame](resolution)
+    cam = auto_camera(vol, pixels, pixels)
+    render_refined(vol, cam, refine=False)          # warm
+    old, to = render_refined(vol, cam, tau_threshold=0.01, tau_threshold_bands=0.01)
+    log(f"[against-old] {flame} old: {to['channels']} ch, {to['table_s']:.1f} + {to['march_s']:.1f} s, load {_load()}")
+    La = float(max(old[..., 1].mean(), 0.0))
+    lab_old = _lab(display_image(old, La, gamut="desaturate"))
+    rows = []
+    for tb in bands:
+        new, tn = render_refined(vol, cam, tau_threshold=0.01, tau_threshold_bands=tb)
+        dE = np.asarray(colour.delta_E(_lab(display_image(new, La, gamut="desaturate")), lab_old, method="CIE 2000"))
+        i = np.unravel_index(np.argmax(dE), dE.shape)
+        row = {"flame": flame, "tau_threshold_bands": tb, **tn, "old": to, "load": _load(), **metrics(new, old),
+               "max_pixel_Y_over_peak": float(old[i][1] / old[..., 1].max()), "pixels_dE_over_1": int((dE > 1).sum())}
+        rows.append(row)
+        log(f"[against-old] {flame} bands {tb:g}: {tn['channels']} ch, {tn['table_s']:.1f} + {tn['march_s']:.2f} s, "
+            f"rel L2 {row['rel_L2']:.2e}, dE00 mean {row['dE00_mean']:.3f} flame {row['dE00_mean_flame']:.3f} max "
+            f"{row['dE00_max']:.2f} (at Y/peak {row['max_pixel_Y_over_peak']:.1e}), px > 1: "
+            f"{row['pixels_dE_over_1']}, load {row['load']}")
+    return rows
+
+
 def markdown(data: dict) -> str:
     m = data.get("meta", {})
     lines = ["### Line refinement: tau_threshold and refine_resolution (error against time)", "",
@@ -136,7 +169,7 @@ def markdown(data: dict) -> str:
              f"{REF_TAU:g} where it runs, else the smallest that does; refine_resolution 0.1). `tau` rows: "
              "tau_threshold swept for every line at refine_resolution 0.1 (the defaults before issue 14: tau "
              "0.01, res 0.1); `res` rows: refine_resolution at tau 0.01; `bands` rows: `tau_threshold_bands` "
-             "(band-system lines) with the atoms at 0.01 (the default since issue 14: 0.3). rel L2 of the XYZ "
+             "(band-system lines) with the atoms at 0.01 (the default since issue 14: 0.1). rel L2 of the XYZ "
              "image; CIEDE2000 of the displayed images (adapted to the reference's mean luminance) over all "
              "pixels and over the flame pixels (Y > 1e-3 max). Times are wall seconds on a shared 2-core machine: "
              "the 1-minute load average before each row is beside it. `refined lines` = lines resolved, per "
@@ -175,10 +208,16 @@ def main(argv=None):
     ap.add_argument("--bands", type=float, nargs="*", default=list(BAND_THRESHOLDS),
                     help="tau_threshold_bands rows (atoms at 0.01)")
     ap.add_argument("--json", default=str(RESULTS / "refinement.json"), help="rows merged into this file (+ .md)")
+    ap.add_argument("--against-old", type=float, nargs="*", default=None, metavar="TAU_BANDS",
+                    help="only: these tau_threshold_bands against tau 0.01 everywhere (printed, not stored)")
     ap.add_argument("--sets", nargs="*", default=["tau", "res", "bands"])
     a = ap.parse_args(argv)
     meta = {"resolution": a.resolution, "pixels": a.pixels, "host": f"{socket.gethostname()}, {os.cpu_count()} CPUs",
             "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "json": a.json}
+    if a.against_old is not None:
+        for f in a.flames:
+            against_old(f, a.resolution, a.pixels, a.against_old)
+        return
     rows: list[dict] = []
     for f in a.flames:
         study(f, a.resolution, a.pixels, rows, meta, ref_tau=a.ref_tau, resolutions=a.resolutions,

@@ -92,11 +92,13 @@ class SpectralOptions:
     tau_threshold : line-centre optical depth (along the longest path) above which a line is resolved
     tau_threshold_bands : the same for the rotational lines of band systems ("CaOH", "SrOH", "CH", ...): 10^4
         lines per system, thin on average over a bin, well served by their bin averages (atomic lines are not:
-        refinement off costs the Na and Li flames 18-19 % rel L2).  benchmarks/results/refinement.md (grid 32,
-        48x48 px): at 0.3 the Ca flame has 167 channels (0.01: 14,050) and 0.27 % rel L2, max dE00 0.24 against
-        tau 1e-3 everywhere (86,781 channels); the Sr flame 374 channels (0.01: 31,653), 0.50 % / max dE00 0.36
-        against 0.01 everywhere; 1.0 gives 153 / 161 channels but Sr max dE00 0.73.  At the examples' grid 64
-        the Ca / Sr flames carry 199 / 256 channels (0.01: 14,050 / 30,440) and 2.5-3.5 s of tables (74 / 113 s)
+        refinement off costs the Na and Li flames 18-19 % rel L2).  docs/benchmarks.md §2, "Line refinement": at
+        the examples' grid 64, 96x96 px, against 0.01 everywhere (the old default: Ca 14,050 / Sr 30,440
+        channels, 40-109 / 178 s of tables + march, load 2-4), 0.1 gives the Sr flame 4,889 channels, 10 s,
+        0.42 % rel L2, max dE00 0.14 (0.3: 256 channels, 1.7 s, 0.47 %, but max dE00 4.6 in fringe pixels at
+        1e-5 of the peak luminance); the Ca flame refines no CaOH line at 0.1: 199 channels, 2.5 s instead of
+        40 s, 0.14 % rel L2, max dE00 1.7 in 10 fringe pixels at 4e-6 of the peak (grid 32: 0.27 % rel L2, max
+        dE00 0.24 against tau 1e-3 everywhere, 86,781 channels)
     refine_resolution : core spacing of the refined grid as a fraction of the line's Voigt HWHM
     n_temperatures : table nodes for the emission (uniform in 1/T)
     n_temperatures_lines : nodes on which line cross-sections are evaluated (uniform in 1/T)
@@ -112,7 +114,7 @@ class SpectralOptions:
     cull_epsilon: float | None = 1e-4
     refine: bool = True
     tau_threshold: float = 0.01
-    tau_threshold_bands: float = 0.3
+    tau_threshold_bands: float = 0.1
     refine_resolution: float = 0.1
     n_temperatures: int = 1024
     n_temperatures_lines: int = 48
