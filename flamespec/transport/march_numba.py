@@ -69,7 +69,7 @@ from flamespec.transport.majorant import COARSEN, build_majorant, coarsen_max
 from flamespec.transport.march_numpy import prepare_march, resolve_background
 from flamespec.transport.medium import Medium, source_function_bound
 from flamespec.transport.options import DEFAULT_STEP_FRACTION
-from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, locality_order
+from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, interleave_blocks, locality_order
 from flamespec.transport.walk_numba import VECTOR_MIN_CHANNELS, walk_kernel
 
 __all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_bound", "termination_error_bound",
@@ -142,6 +142,8 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
         size = chunk_rays(nC) if chunk is None else max(1, int(chunk))
         if n >= LOCALITY_MIN_RAYS:
             order = locality_order(rays[0], rays[1], rays[2], rays[3], med[0], med[1], med[2].shape[:3])
+            if parallel:
+                order = interleave_blocks(order, RAY_BLOCK, numba.get_num_threads())
         else:
             order = np.arange(n, dtype=np.int64)
         with deferred_interrupt() as stop, (numba.parallel_chunksize(1) if parallel else contextlib.nullcontext()):
