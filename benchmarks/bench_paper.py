@@ -95,11 +95,12 @@ def worker(spec: dict) -> dict:
     out = {"spec": spec, "import_s": time.perf_counter() - t}
     mode = spec["mode"]
     opts = SpectralOptions(bins=80)
-    # warm numba (load the cached kernels, or compile them) on a tiny job of the same kind
+    # warm numba (load the cached kernels, or compile them) on a small job of the same kind, with enough rays
+    # (80^2 >= PARALLEL_MIN_RAYS, LOCALITY_MIN_RAYS) to take the parallel, sorted path the timed march takes
     t = time.perf_counter()
     tiny = make_volume(spec["scene"], 8)
     m_tiny, _ = build_medium(tiny, mode, opts)
-    render_image(m_tiny, auto_camera(tiny, 4, 4), backend="numba", progress=False)
+    render_image(m_tiny, auto_camera(tiny, 80, 80), backend="numba", progress=False)
     out["warmup_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
