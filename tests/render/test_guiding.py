@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 
 from flamespec.errors import ValidationError
+from emitter_cube import J, S, emitter_cube
+
 from flamespec.render.camera import PinholeCamera
 from flamespec.render.geometry import Scene, box_mesh, quad_mesh
 from flamespec.render.guiding import build_guide, train_guide
@@ -19,18 +21,6 @@ from flamespec.render.pathtrace import PathTracer
 from flamespec.transport.grid import GridSpec
 from flamespec.transport.medium import Medium, MediumTables
 
-J = np.array([1.0, 2.0, 3.0])
-S = 0.1
-
-
-def _cube(kappa, shape=(6, 6, 6)):
-    """A cube of side S, emission j = J, kappa constant, with a hot spot (temperature gradient) in one corner."""
-    grid = GridSpec([-S / 2] * 3, [S / 2] * 3, shape)
-    kap = np.full((1, 2, 3), kappa)
-    tables = MediumTables([300.0, 2000.0], kap, np.array([[0.05 * J, J]]), ("x",), channel_kind="xyz")
-    T = np.full(shape, 300.0)
-    T[3:, 3:, 2:] = 2000.0
-    return Medium(grid, T, np.ones(shape), tables)
 
 
 def _lobe_guide(levels=1):
@@ -79,7 +69,7 @@ def _scene():
 def test_guided_mis_agrees_with_point_estimator():
     """Floor and wall near a self-absorbing emitter, one bounce: guided MIS (also with 1 light sample at bounce points)
     has the point estimator's mean within 4 sigma."""
-    med = _cube(30.0)
+    med = emitter_cube(30.0)
     sc = _scene()
     z = -S / 2 - 0.02
     pts = np.array([[0.03, -0.05, z], [0.2, -0.1, z], [0.0, 0.15 - 1e-9, 0.0], [0.1, 0.15 - 1e-9, 0.2]])
@@ -128,7 +118,7 @@ def test_showcase_guided_tracer_has_a_learned_guide():
     from flamespec.render.showcase import ShowcaseScene
 
     cam = PinholeCamera((0.0, -0.6, 0.2), (0.0, 0.1, 0.0), (0, 0, 1), 70.0, 16, 12)
-    base = PathTracer(_cube(30.0), _scene(), light_samples=2, bounces=1)
+    base = PathTracer(emitter_cube(30.0), _scene(), light_samples=2, bounces=1)
     assert ShowcaseScene("plain", None, cam).guided(base) is base
     g = ShowcaseScene("guided", None, cam, guide=True).guided(base, seed=2).guide
     assert g is not None and np.all(np.isclose(g.prob.sum(axis=1), 1.0))

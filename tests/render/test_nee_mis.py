@@ -8,26 +8,13 @@ surface points right next to it; two independent half renders give the Monte-Car
 
 import numpy as np
 import pytest
+from emitter_cube import S, emitter_cube
 
 from flamespec.render.geometry import Scene, quad_mesh
 from flamespec.render.noise import relative_rms_noise
 from flamespec.render.nee_pdf import direction_pdf
 from flamespec.render.pathtrace import PathTracer
 from flamespec.transport.grid import GridSpec
-from flamespec.transport.medium import Medium, MediumTables
-
-J = np.array([1.0, 2.0, 3.0])
-S = 0.1
-
-
-def _cube(kappa, shape=(6, 6, 6)):
-    """A cube of side S, emission j = J, kappa constant, with a hot spot (temperature gradient) in one corner."""
-    grid = GridSpec([-S / 2] * 3, [S / 2] * 3, shape)
-    kap = np.full((1, 2, 3), kappa)
-    tables = MediumTables([300.0, 2000.0], kap, np.array([[0.05 * J, J]]), ("x",), channel_kind="xyz")
-    T = np.full(shape, 300.0)
-    T[3:, 3:, 2:] = 2000.0
-    return Medium(grid, T, np.ones(shape), tables)
 
 
 @pytest.mark.parametrize("backend", ["numpy", "numba"])
@@ -59,7 +46,7 @@ def test_direction_pdf_backends_agree():
 
 @pytest.mark.parametrize("kappa", [1e-6, 30.0])
 def test_mis_and_point_estimators_agree(kappa):
-    med = _cube(kappa)
+    med = emitter_cube(kappa)
     floor = quad_mesh([-3, -3, -S / 2 - 0.02], [6, 0, 0], [0, 6, 0], albedo=0.5)
     scene = Scene([floor], 3)
     # points from 2 cm under the cube's corner (near field: 1/r^2 of the point estimator) to 1 m away
@@ -105,7 +92,7 @@ def test_quasi_random_mis_agrees_with_point_estimator():
     is the point estimator's within 4 sigma (self-absorbing emitter, near-field points, one bounce)."""
     from flamespec.render.qmc import PassSequence
 
-    med = _cube(30.0)
+    med = emitter_cube(30.0)
     floor = quad_mesh([-3, -3, -S / 2 - 0.02], [6, 0, 0], [0, 6, 0], albedo=0.5)
     wall = quad_mesh([-3, 0.3, -S / 2 - 0.02], [6, 0, 0], [0, 0, 3], albedo=0.5)
     scene = Scene([floor, wall], 3)

@@ -10,19 +10,13 @@ import pytest
 
 pytest.importorskip("numba")
 
+from random_medium import random_medium  # noqa: E402
+
 from flamespec.transport import march_numba as nbm  # noqa: E402
-from flamespec.transport.grid import GridSpec  # noqa: E402
 from flamespec.transport.interrupt import deferred_interrupt  # noqa: E402
-from flamespec.transport.medium import Medium, MediumTables  # noqa: E402
 from flamespec.transport.refractive import march_refractive, refractive_field  # noqa: E402
 
 
-def _medium(nC, shape=(9, 8, 10), seed=0):
-    rng = np.random.default_rng(seed)
-    g = GridSpec([-0.1, -0.1, 0.0], [0.1, 0.1, 0.2], shape)
-    Tg = np.linspace(300.0, 2500.0, 17)
-    tab = MediumTables(Tg, 20.0 * rng.random((2, 17, nC)), 5.0 * rng.random((2, 17, nC)), ("a", "b"))
-    return Medium(g, 300.0 + 2200.0 * rng.random(shape), rng.random((2, *shape)), tab)
 
 
 def _rays(n=300, seed=1):
@@ -33,7 +27,7 @@ def _rays(n=300, seed=1):
 
 
 def _all_marchers(nC):
-    med = _medium(nC).with_majorant(2)
+    med = random_medium(nC).with_majorant(2)
     o, d = _rays()
     u = np.random.default_rng(3).random(o.shape[0])
     field = refractive_field(1.0 + 3e-4 * np.random.default_rng(4).random(med.grid.shape), med.grid)
@@ -67,7 +61,7 @@ def test_ctrl_c_during_a_march_is_a_keyboard_interrupt(monkeypatch):
     chunk boundary, and Python's own SIGINT handler is back afterwards."""
     if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         pytest.skip("SIGINT handler replaced by the test runner")
-    med = _medium(12, shape=(24, 24, 24))
+    med = random_medium(12, shape=(24, 24, 24))
     o, d = _rays(4000)
     nbm.march_numba(med, o[:4], d[:4])  # load the kernel
     monkeypatch.setattr(nbm, "chunk_rays", lambda n_channels: 32)

@@ -6,19 +6,13 @@ import pytest
 
 pytest.importorskip("numba")
 
+from random_medium import random_medium  # noqa: E402
+
 from flamespec.transport import march_numba as nbm  # noqa: E402
-from flamespec.transport.grid import GridSpec  # noqa: E402
-from flamespec.transport.medium import Medium, MediumTables  # noqa: E402
 from flamespec.transport.ray_order import interleave_blocks, locality_order  # noqa: E402
 from flamespec.transport.refractive import march_refractive, refractive_field  # noqa: E402
 
 
-def _medium(nC, shape=(9, 8, 10), seed=0):
-    rng = np.random.default_rng(seed)
-    g = GridSpec([-0.1, -0.1, 0.0], [0.1, 0.1, 0.2], shape)
-    Tg = np.linspace(300.0, 2500.0, 17)
-    tab = MediumTables(Tg, 20.0 * rng.random((2, 17, nC)), 5.0 * rng.random((2, 17, nC)), ("a", "b"))
-    return Medium(g, 300.0 + 2200.0 * rng.random(shape), rng.random((2, *shape)), tab)
 
 
 def _rays(n, seed=1):
@@ -29,7 +23,7 @@ def _rays(n, seed=1):
 
 
 def test_locality_order_is_a_stable_sort_by_entry_voxel():
-    med = _medium(3)
+    med = random_medium(3)
     g = med.grid
     o, d = _rays(2000)
     t0, t1 = g.ray_box(o, d)
@@ -47,7 +41,7 @@ def test_locality_order_is_a_stable_sort_by_entry_voxel():
 def test_ray_order_changes_no_result(monkeypatch, nC):
     """Straight (skipping, termination), interval with scattering and bent rays: the sorted order gives exactly
     the results of the given order."""
-    med = _medium(nC).with_majorant(2)
+    med = random_medium(nC).with_majorant(2)
     o, d = _rays(600)
     u = np.random.default_rng(3).random(o.shape[0])
     field = refractive_field(1.0 + 3e-4 * np.random.default_rng(4).random(med.grid.shape), med.grid)
