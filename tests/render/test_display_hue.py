@@ -51,10 +51,11 @@ def _flame_hue(png, XYZ):
 
 # B: its light is BO2's green bands; with no BO2 band data bundled the boron flame is black (1e-25 cd/m^2), no hue
 @pytest.mark.parametrize("metal", [m for m in SEED_METALS if m != "B"])
-def test_displayed_flame_hue_matches_slab_colour(metal, tmp_path):
-    # the display is what is tested: free atoms only (chemistry=False) except Li and Na, so that flames whose
-    # molecules carry band tables (SrOH: ~4 min for this 40x40 render on the shared machine) keep the test fast
-    chem = metal in ("Li", "Na")
+def test_displayed_flame_hue_matches_slab_colour(metal, tmp_path, chem=None):
+    # with the flame chemistry (molecules, CaOH bands) for every metal but Sr: the band tables now take seconds
+    # (tau_threshold_bands); the Sr flame with its SrOH bands differs by 18 deg (the xfail below), so Sr is
+    # checked here with free atoms only
+    chem = (metal != "Sr") if chem is None else chem
     vol = EXAMPLES[f"{metal.lower()}-flame"](RES, chemistry=chem)
     XYZ = _render(vol)
     png = _png(display(XYZ), tmp_path, metal)
@@ -64,6 +65,13 @@ def test_displayed_flame_hue_matches_slab_colour(metal, tmp_path):
     d = hue_difference(_flame_hue(png, XYZ), srgb_cielab_hue(hex_rgb))
     assert d < 10.0, f"{metal}: displayed flame hue differs from the slab colour by {d:.1f} deg"
     assert png.max() > 0.5                                  # a visible flame is shown bright
+
+
+@pytest.mark.xfail(strict=True, reason="Sr with its SrOH bands: the displayed flame's brightest pixels differ from "
+                   "the slab colour at the Boltzmann-weighted state by 18.4 deg (measured 12:15 UTC); the slab's state "
+                   "(T and density weighted by the Sr atoms' resonance lines) is not where the SrOH light comes from")
+def test_sr_flame_hue_with_hydroxide_bands(tmp_path):
+    test_displayed_flame_hue_matches_slab_colour("Sr", tmp_path, chem=True)
 
 
 def test_dark_flame_looks_dark(tmp_path):
