@@ -67,9 +67,10 @@ def test_displayed_flame_hue_matches_slab_colour(metal, tmp_path, chem=None):
     assert png.max() > 0.5                                  # a visible flame is shown bright
 
 
-@pytest.mark.xfail(strict=True, reason="Sr with its SrOH bands: the displayed flame's brightest pixels differ from "
-                   "the slab colour at the Boltzmann-weighted state by 18.4 deg (measured 12:15 UTC); the slab's state "
-                   "(T and density weighted by the Sr atoms' resonance lines) is not where the SrOH light comes from")
+@pytest.mark.xfail(strict=True, reason="Sr with its SrOH bands: the displayed flame's brightest pixels (hue 15 deg) "
+                   "mix the red SrOH layers with the blue Sr-atom light of the hot base; one slab state does not: "
+                   "18.4 deg off at the atom-weighted state (1884 K, slab hue 34), 14.8 deg at the luminance-weighted "
+                   "state (1981 K); a slab at 2200 K has hue 17 (measured 12:20 UTC)")
 def test_sr_flame_hue_with_hydroxide_bands(tmp_path):
     test_displayed_flame_hue_matches_slab_colour("Sr", tmp_path, chem=True)
 
