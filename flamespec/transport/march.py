@@ -213,8 +213,10 @@ def render_image(medium: Medium, camera, *, backend: str = DEFAULT_BACKEND, chun
         # bounded by skip_error_bound: S * skip_relative * (max emission + max kappa * max source function)
         march_options["skip_kappa_eps"] = skip_relative * float(np.max(medium.majorant.kappa_max, initial=0.0))
         march_options["skip_emission_eps"] = skip_relative * float(np.max(medium.majorant.emission_max, initial=0.0))
-    acc = np.zeros((n, medium.n_channels))
+    # one pass needs no accumulator: fresh memory is costly to touch (~2.5 ms of system time per MB on this VM;
+    # a 512^2 x 80 image is 168 MB), so the passes are summed into a second array only when spp > 1
     out = np.empty((n, medium.n_channels))
+    acc = np.zeros((n, medium.n_channels)) if spp > 1 else None
     bar = None
     if progress:
         from tqdm.auto import tqdm
@@ -232,8 +234,12 @@ def render_image(medium: Medium, camera, *, backend: str = DEFAULT_BACKEND, chun
                 out[s:e] = march(medium, o[s:e], d[s:e], backend=backend, offsets=offsets[s:e], **march_options)
                 if bar is not None:
                     bar.update(e - s)
-            acc += out
+            if acc is not None:
+                acc += out
     finally:
         if bar is not None:
             bar.close()
-    return (acc / spp).reshape(camera.height, camera.width, medium.n_channels)
+    if acc is None:
+        return out.reshape(camera.height, camera.width, medium.n_channels)
+    acc /= spp
+    return acc.reshape(camera.height, camera.width, medium.n_channels)

@@ -79,3 +79,17 @@ def test_interleave_blocks_deals_whole_blocks_from_far_apart_segments(n, ways):
         assert pos[:ways] == [k * per for k in range(ways)]              # first round: one block per segment
     else:
         assert out is order
+
+
+@pytest.mark.parametrize("nC", [3, 12])
+def test_radiance_without_transmittance_is_the_same(monkeypatch, nC):
+    """Not keeping the transmittance marches each chunk's gathered rays into reused buffers (no (N, nC) array):
+    the radiance is bit for bit that of the full march."""
+    med = random_medium(nC).with_majorant(2)
+    o, d = _rays(5000)
+    u = np.random.default_rng(5).random(o.shape[0])
+    monkeypatch.setattr(nbm, "LOCALITY_MIN_RAYS", 1)
+    monkeypatch.setattr(nbm, "chunk_rays", lambda n_channels: 96)
+    L_only = nbm.march_numba(med, o, d, offsets=u)
+    L, T = nbm.march_numba(med, o, d, offsets=u, return_transmittance=True)
+    assert np.array_equal(L_only, L) and T.shape == L.shape
