@@ -17,8 +17,8 @@ def test_sigint_during_the_march(tmp_path):
     old = tmp_path / "old.exr"
     old.write_bytes(b"an earlier render")
     cmd = [sys.executable, "-m", "flamespec.cli.main", "render", "--example", "pool-fire", "--resolution", "128",
-           "--width", "512", "--height", "512", "--bins", "80", "-o", str(old), "--png", str(tmp_path / "new.png"),
-           "--no-progress"]
+           "--width", "512", "--height", "512", "--bins", "80", "--spp", "4", "-o", str(old), "--png",
+           str(tmp_path / "new.png"), "--no-progress"]   # 4 passes: a march of several seconds even on a fast machine
     proc = subprocess.Popen(cmd, cwd=tmp_path, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"})
     lines = []
