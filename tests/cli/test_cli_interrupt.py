@@ -19,8 +19,11 @@ def test_sigint_during_the_march(tmp_path):
     cmd = [sys.executable, "-m", "flamespec.cli.main", "render", "--example", "pool-fire", "--resolution", "128",
            "--width", "512", "--height", "512", "--bins", "80", "--spp", "4", "-o", str(old), "--png",
            str(tmp_path / "new.png"), "--no-progress"]   # 4 passes: a march of several seconds even on a fast machine
+    # the child starts with SIGINT at its default (a runner started in the background, `cmd &`, has it ignored,
+    # and Python then installs no KeyboardInterrupt handler): the test sees flamespec's handling, not the shell's
     proc = subprocess.Popen(cmd, cwd=tmp_path, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     lines = []
     deadline = time.monotonic() + 300
     for line in proc.stderr:                             # wait until the march starts (after preprocessing)

@@ -59,8 +59,18 @@ def test_chunk_sizes_are_whole_blocks_and_shrink_with_channels():
 def test_ctrl_c_during_a_march_is_a_keyboard_interrupt(monkeypatch):
     """A SIGINT arriving while kernels run ends the march with KeyboardInterrupt (not SystemError) at the next
     chunk boundary, and Python's own SIGINT handler is back afterwards."""
-    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+    previous = signal.getsignal(signal.SIGINT)
+    if previous not in (signal.default_int_handler, signal.SIG_IGN):
         pytest.skip("SIGINT handler replaced by the test runner")
+    # a runner started in the background (`cmd &`) inherits SIGINT ignored: Python's own handler for this test
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _interrupt_a_march(monkeypatch)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _interrupt_a_march(monkeypatch):
     med = random_medium(12, shape=(24, 24, 24))
     o, d = _rays(4000)
     nbm.march_numba(med, o[:4], d[:4])  # load the kernel
