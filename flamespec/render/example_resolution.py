@@ -4,10 +4,10 @@ The built-in flames are analytic models sampled at voxel centres, so their grid 
 same flame on a finer grid (``benchmarks/bench_error_resolution.py``; docs/benchmarks.md §2, "Grid resolution and
 interpolation model").  The grid error of the pool fires is the largest error of a default render
 (relative L2 of the XYZ image against resolution 256: 37 % at 64, 22 % at 96, 11 % at 128), so the turbulent
-fires default to 128; the laminar flames (resolution = cells per 1.5 flame lengths) are within 1-6 % at 64,
-except Li (22 %), B (13 %) and the thin molecular-emitter layers of Ca, Sr and Ba (relative L2 above 1 from
-sub-voxel shifts of the layers, mean CIEDE2000 over the flame 1.1-1.4): the table in docs/benchmarks.md states
-each example's error at its default.
+fires default to 128 (the pool fire: 10.2 % there, mean flame-pixel CIEDE2000 1.9); the laminar flames
+(resolution = cells per 1.5 flame lengths, in a 2.5 L_f box) are within 1.4-7 % at 64, except Li (9.9 %), Sr
+(12 %), B (13 %, nearly black) and Ba (135 %: not converged, a bright spot at the flame base); the table in
+docs/benchmarks.md (benchmarks/results/example_resolution.md) states each example's error at its default.
 """
 
 from __future__ import annotations

@@ -71,9 +71,8 @@ class VolumeSpec:
     def __post_init__(self):
         if (self.example is None) == (self.file is None):
             raise ValidationError("give exactly one of a built-in flame (example) or a volume file")
-        if self.resolution is None:
-            object.__setattr__(self, "resolution", example_resolution(self.example))
-        object.__setattr__(self, "resolution", require_int("resolution", self.resolution, *RESOLUTION_RANGE,
+        res = example_resolution(self.example) if self.resolution is None else self.resolution
+        object.__setattr__(self, "resolution", require_int("resolution", res, *RESOLUTION_RANGE,
                                                            what="an integer number of cells along the longest axis"))
 
 

@@ -117,7 +117,7 @@ def chunk_rays(n_channels: int) -> int:
 
 
 def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int, *, parallel: bool,
-             xyz: bool, kernels=None, chunk: int | None = None, keep_transmittance: bool = True):
+             xyz: bool, kernels=None, chunk: int | None = None):
     """Run the compiled walk (:func:`flamespec.transport.walk_numba.walk_kernel`) on prepared arrays.
 
     The rays go to the kernel in chunks of ``chunk`` rays (default :func:`chunk_rays`); between chunks a Ctrl-C
@@ -128,24 +128,18 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     :func:`flamespec.transport.ray_order.locality_order` (neighbours in the fields' memory order: fewer cache
     misses), writing each ray's result at its own index -- again bit for bit the result of the given order.
 
-    With ``keep_transmittance=False`` and more rays than one chunk, each chunk's rays are gathered (in the visiting
-    order) and marched into chunk-sized buffers that are reused, and only the radiance and the record are
-    scattered back: the (N, nC) transmittance is never allocated (a fresh 512^2 x 80 array is 168 MB, whose first
-    touch costs ~0.4 s of system time on this VM); the transmittance returned is then None.
-
     Returns ``(radiance, transmittance, extra)``: (N, nC), (N, nC) and (N, n_extra) (the stepper's record:
     skipped length, or exit point and direction)."""
     n = o.shape[0]
     nC = med[8].shape[2]
-    size = chunk_rays(nC) if chunk is None else max(1, int(chunk))
-    local = not keep_transmittance and n > size
     out_L = np.empty((n, nC))
-    out_T = None if local else np.empty((n, nC))
+    out_T = np.empty((n, nC))
     out_x = np.zeros((n, n_extra))
     if n:
         kern = walk_kernel(stepper, "xyz" if xyz else "channels", parallel, kernels)
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
+        size = chunk_rays(nC) if chunk is None else max(1, int(chunk))
         if n >= LOCALITY_MIN_RAYS:
             order = locality_order(rays[0], rays[1], rays[2], rays[3], med[0], med[1], med[2].shape[:3])
             if parallel:
@@ -154,21 +148,9 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
             order = np.arange(n, dtype=np.int64)
         with deferred_interrupt() as stop, (numba.parallel_chunksize(1) if parallel else contextlib.nullcontext()):
             # parallel: blocks of RAY_BLOCK rays handed out dynamically (load balance)
-            if not local:
-                for s in range(0, n, size):
-                    kern(*rays, float(ds), bg, med, step, op, RAY_BLOCK, order[s:s + size], out_L, out_T, out_x)
-                    stop.check()
-            else:
-                buf_L, buf_T, buf_x = np.empty((size, nC)), np.empty((size, nC)), np.zeros((size, n_extra))
-                ident = np.arange(size, dtype=np.int64)
-                for s in range(0, n, size):
-                    idx = order[s:s + size]
-                    m = idx.size
-                    kern(*[a[idx] for a in rays], float(ds), bg, med, step, op, RAY_BLOCK, ident[:m], buf_L[:m],
-                         buf_T[:m], buf_x[:m])
-                    out_L[idx] = buf_L[:m]
-                    out_x[idx] = buf_x[:m]
-                    stop.check()
+            for s in range(0, n, size):
+                kern(*rays, float(ds), bg, med, step, op, RAY_BLOCK, order[s:s + size], out_L, out_T, out_x)
+                stop.check()
     return out_L, out_T, out_x
 
 
@@ -240,8 +222,7 @@ def march_numba(medium: Medium, origins, directions, *, step_fraction: float = D
         step = _no_skip()
     op = operation_arguments(medium.n_channels, t_min=t_min)
     out_L, out_T, out_s = run_walk("straight", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 1,
-                                   parallel=True, xyz=medium.n_channels == 3, kernels=kernels,
-                                   keep_transmittance=return_transmittance)
+                                   parallel=True, xyz=medium.n_channels == 3, kernels=kernels)
     result = [out_L]
     if return_transmittance:
         result.append(out_T)

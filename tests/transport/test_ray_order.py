@@ -83,8 +83,7 @@ def test_interleave_blocks_deals_whole_blocks_from_far_apart_segments(n, ways):
 
 @pytest.mark.parametrize("nC", [3, 12])
 def test_radiance_without_transmittance_is_the_same(monkeypatch, nC):
-    """Not keeping the transmittance marches each chunk's gathered rays into reused buffers (no (N, nC) array):
-    the radiance is bit for bit that of the full march."""
+    """Asking for the transmittance changes no radiance (sorted, interleaved, many chunks): bit for bit."""
     med = random_medium(nC).with_majorant(2)
     o, d = _rays(5000)
     u = np.random.default_rng(5).random(o.shape[0])
