@@ -3,7 +3,9 @@
 Scenes: the built-in pool fire at ``--resolutions`` (default 128 and 256: 87x87x128 and 174x174x256), soot-only
 (XYZ mode and 80 spectral bins) and "with lines": the same pool fire seeded with sodium (peak 1e18 m^-3 of Na,
 distributed like the combustion products, as a salt-contaminated fuel would carry it), 80 bins refined around the
-Na D lines.  Stages (each timed wall and process-CPU, best of ``--repeat``):
+Na D lines.  ``--noise-resolution 64``: the turbulence synthesised on the resolution-64 grid and sampled by its
+trigonometric interpolant, as the registry's "pool-fire" example does at every resolution (default: the volume's
+own grid, :func:`pool_fire`'s default).  Stages (each timed wall and process-CPU, best of ``--repeat``):
 
 * ``noise``: :func:`fractal_noise` alone (part of ``volume``);
 * ``volume``: :func:`pool_fire` (noise, fields, the Volume's checks);
@@ -25,7 +27,8 @@ set-up's memory (on this VM ~2.5 ms of system time per MB: a 256^3 field is 62 M
 
 Usage::
 
-    python benchmarks/bench_setup.py [--before-pkg DIR] [--resolutions 128 256] [--repeat 2] [--fresh-only] [--out FILE]
+    python benchmarks/bench_setup.py [--before-pkg DIR] [--resolutions 128 256] [--repeat 2] [--fresh-only]
+        [--noise-resolution 64] [--out FILE]
 """
 
 from __future__ import annotations
@@ -50,8 +53,9 @@ def uptime() -> str:
 class Version:
     """One flamespec tree (``pkg``: "flamespec" or "flamespec_old") and its set-up stages."""
 
-    def __init__(self, label: str, pkg: str):
+    def __init__(self, label: str, pkg: str, noise_resolution: int | None = None):
         self.label = label
+        self.noise_resolution = noise_resolution
         m = lambda name: importlib.import_module(f"{pkg}.{name}")  # noqa: E731
         self.pool = m("render.pool_fires")
         self.volume = m("render.volume")
@@ -59,12 +63,18 @@ class Version:
         self.tables = m("optics.tables")
 
     def pool_fire(self, res):
-        return self.pool.pool_fire(res)
+        if self.noise_resolution is None:
+            return self.pool.pool_fire(res)
+        return self.pool.pool_fire(res, noise_resolution=self.noise_resolution)
 
     def noise(self, vol):
         shape = vol.shape
-        spacing = (np.asarray(vol.bounds_max) - np.asarray(vol.bounds_min)) / np.asarray(shape)
-        return self.pool.fractal_noise(shape, spacing, integral_scale=0.3, seed=0)
+        lo, hi = np.asarray(vol.bounds_min), np.asarray(vol.bounds_max)
+        spacing = (hi - lo) / np.asarray(shape)
+        if self.noise_resolution is None:
+            return self.pool.fractal_noise(shape, spacing, integral_scale=0.3, seed=0)
+        fine = self.volume.near_cubic_grid(self.noise_resolution, lo, hi)[0]
+        return self.pool.fractal_noise(shape, spacing, integral_scale=0.3, seed=0, synthesis_shape=fine)
 
     def rebuild(self, vol, extra=None):
         nd = dict(vol.number_density)
@@ -214,11 +224,11 @@ def cold_start(pkg: str, path: str | None) -> tuple[float, float, float, bool]:
     return float(a), float(b), float(c), d == "True"
 
 
-def child(pkg: str, res: int, scene: str) -> None:
+def child(pkg: str, res: int, scene: str, noise_resolution: int | None) -> None:
     """One set-up in this (fresh) process; prints the stage times (wall, user, sys) and the peak RSS."""
     import resource
 
-    v = Version(pkg, pkg)
+    v = Version(pkg, pkg, noise_resolution)
     mode = "xyz" if scene == "soot xyz" else "spectral"
     opts = v.options()
     v.pool_fire(32)                    # imports and first-call caches out of the way (not fresh memory)
@@ -252,8 +262,8 @@ def fresh_rows(versions, res, scene, repeat, before_pkg):
             env = dict(os.environ)
             if v.label == "old":
                 env["PYTHONPATH"] = before_pkg + os.pathsep + env.get("PYTHONPATH", "")
-            r = subprocess.run([sys.executable, __file__, "--child", pkg, str(res), scene], capture_output=True,
-                               text=True, env=env, check=True)
+            r = subprocess.run([sys.executable, __file__, "--child", pkg, str(res), scene,
+                                str(v.noise_resolution or 0)], capture_output=True, text=True, env=env, check=True)
             parts = [ln for ln in r.stdout.splitlines() if ln.startswith("RESULT")][0].split()[1:]
             stages = [tuple(float(x) for x in p.split(",")) for p in parts[:4]]
             if v.label not in best or stages[3][0] < best[v.label][0][3][0]:
@@ -278,21 +288,26 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--out", default=str(Path(__file__).parent / "results" / "setup.md"))
     ap.add_argument("--fresh-only", action="store_true", help="only the fresh-process rows")
-    ap.add_argument("--child", nargs=3, metavar=("PKG", "RES", "SCENE"), help=argparse.SUPPRESS)
+    ap.add_argument("--noise-resolution", type=int, default=None,
+                    help="synthesise the turbulence on this resolution's grid, as the registry's pool-fire example "
+                         "does (64); default: on the volume's own grid (pool_fire's default)")
+    ap.add_argument("--child", nargs=4, metavar=("PKG", "RES", "SCENE", "NOISE_RES"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
         if args.child[0] == "flamespec_old":
             sys.path.insert(0, os.environ["PYTHONPATH"].split(os.pathsep)[0])
-        child(args.child[0], int(args.child[1]), args.child[2])
+        child(args.child[0], int(args.child[1]), args.child[2], int(args.child[3]) or None)
         return
 
     versions = []
     if args.before_pkg:
         sys.path.insert(0, args.before_pkg)
-        versions.append(Version("old", "flamespec_old"))
-    versions.append(Version("new", "flamespec"))
+        versions.append(Version("old", "flamespec_old", args.noise_resolution))
+    versions.append(Version("new", "flamespec", args.noise_resolution))
     up0 = uptime()
-    lines = [f"## Run: set-up stages ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())})", "",
+    noise = ("turbulence of the volume's own grid" if args.noise_resolution is None else
+             f"turbulence synthesised at resolution {args.noise_resolution} (the registry example's)")
+    lines = [f"## Run: set-up stages, {noise} ({time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())})", "",
              f"`uptime` before: {up0}. {os.cpu_count()} cores. Wall / CPU seconds, best of {args.repeat}, "
              "old and new alternated in one process.", ""]
     cold = []

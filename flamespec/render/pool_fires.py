@@ -128,10 +128,7 @@ def fractal_noise(shape, spacing, integral_scale, seed: int = 0, exponent: float
         h = np.asarray(spacing, dtype=np.float64) * np.asarray(shape) / np.asarray(fine)
         spec = _noise_spectrum(fine, h, integral_scale, seed, exponent, shift)
         sd = sfft.irfftn(spec, s=fine, axes=(0, 1, 2), workers=_FFT_WORKERS).std()
-        f = _evaluate_spectrum(spec, fine, shape)
-        if sd > 0:
-            f /= sd
-        return f
+        return _evaluate_spectrum(spec, fine, shape, 1.0 / sd if sd > 0 else 1.0)
     spec = _noise_spectrum(shape, spacing, integral_scale, seed, exponent, shift)
     f = sfft.irfftn(spec, s=shape, axes=(0, 1, 2), workers=_FFT_WORKERS, overwrite_x=True)
     del spec                # its memory takes std's temporary
@@ -141,25 +138,34 @@ def fractal_noise(shape, spacing, integral_scale, seed: int = 0, exponent: float
     return f
 
 
-def _evaluate_spectrum(spec, fine, shape) -> np.ndarray:
-    """The real field of the half spectrum ``spec`` (``rfftn`` on the grid ``fine``) at the voxel centres of a
-    grid ``shape`` over the same (periodic) box: ``(1/N) Re sum_k c_k F_k exp(2 pi i k.xi / n)`` with ``xi`` the
-    centres in fine-index units and ``c_k`` = 2 for the half-spectrum's doubled modes (trigonometric
-    interpolation, evaluated axis by axis: z, then y, then x)."""
+def _evaluate_spectrum(spec, fine, shape, scale: float = 1.0) -> np.ndarray:
+    """``scale`` times the real field of the half spectrum ``spec`` (``rfftn`` on the grid ``fine``) at the voxel
+    centres of a grid ``shape`` over the same (periodic) box: ``(1/N) Re sum_k c_k F_k exp(2 pi i k.xi / n)`` with
+    ``xi`` the centres in fine-index units, ``k`` the ``rfftn`` frequencies (``fftfreq`` on x and y, 0..n_z/2 on z)
+    and ``c_k`` = 2 for the half spectrum's doubled z modes (trigonometric interpolation).
+
+    Evaluated axis by axis as three matrix products, y, then x on the small fine-grid spectrum, then z, where
+    ``Re(G E) = Re G Re E - Im G Im E`` gives the real result directly (one real product into the returned array,
+    no complex full-size array); the same sum as in any other axis order up to rounding (tested against the
+    direct triple sum to 1e-12)."""
     n = [int(v) for v in fine]
     xi = [(np.arange(m) + 0.5) * nf / m - 0.5 for m, nf in zip(shape, n)]
-    kz = np.arange(spec.shape[2])
-    cz = np.where((kz == 0) | ((n[2] % 2 == 0) & (kz == n[2] // 2)), 1.0, 2.0)
-    Ez = cz[None, :] * np.exp(2j * np.pi * np.outer(xi[2], kz) / n[2])                    # (mz, nkz)
-    g = spec.reshape(-1, spec.shape[2]) @ Ez.T                                             # (nx*ny, mz)
-    g = g.reshape(n[0], n[1], -1)
+    nkz = spec.shape[2]
     ky = np.fft.fftfreq(n[1], 1.0 / n[1])
     Ey = np.exp(2j * np.pi * np.outer(xi[1], ky) / n[1])                                   # (my, ny)
-    g = np.einsum("yk,xkz->xyz", Ey, g, optimize=True)
+    g = np.einsum("yk,xkz->xyz", Ey, spec, optimize=True)                                  # (nx, my, nkz)
     kx = np.fft.fftfreq(n[0], 1.0 / n[0])
     Ex = np.exp(2j * np.pi * np.outer(xi[0], kx) / n[0])                                   # (mx, nx)
-    g = np.einsum("ak,kyz->ayz", Ex, g, optimize=True)
-    return np.ascontiguousarray(g.real / float(np.prod(n)))
+    g = Ex @ g.reshape(n[0], -1)                                                           # (mx, my * nkz)
+    kz = np.arange(nkz)
+    cz = np.where((kz == 0) | ((n[2] % 2 == 0) & (kz == n[2] // 2)), 1.0, 2.0)
+    Ez = (cz * (scale / float(np.prod(n))))[:, None] * np.exp(2j * np.pi * np.outer(kz, xi[2]) / n[2])  # (nkz, mz)
+    # g viewed as reals interleaves (Re, Im) per mode: the matching rows of the real matrix are (Re Ez, -Im Ez)
+    w = np.empty((2 * nkz, shape[2]))
+    w[0::2], w[1::2] = Ez.real, -Ez.imag
+    out = np.empty(tuple(int(m) for m in shape))
+    np.matmul(g.view(np.float64).reshape(-1, 2 * nkz), w, out=out.reshape(-1, shape[2]))
+    return out
 
 
 def _noise_spectrum(shape, spacing, integral_scale, seed, exponent, shift) -> np.ndarray:
