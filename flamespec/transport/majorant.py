@@ -52,45 +52,42 @@ class Majorant:
 
 def block_extremum(a: np.ndarray, block: int, margin: int, take_max: bool) -> np.ndarray:
     """Max (or min) of a 3-D array over each block of ``block^3`` voxels widened by ``margin`` voxels on every
-    side (clipped at the array edges).  Separable, axis by axis, so the work shrinks after each axis: along an
-    axis each block's own voxels are reduced through a reshape and its ``margin`` neighbours on either side by
-    strided views of those rows only (a gather where ``margin > block``; no running filter over every voxel);
-    indices clipped to the array repeat its end voxels, which lie in the clipped window anyway, so the result is
-    exactly that of the clipped window.  (A single block has no neighbours: its window is the whole axis.)"""
+    side (clipped at the array edges).  Separable, axis by axis, so the work shrinks after each axis (the first,
+    x, takes whole planes, the largest stride).  Along an axis, each block's rows are reduced in place by strided
+    views ``a[k::block]`` (row k of every block; the short last block has fewer), and row ``k`` outside each block
+    on either side by one more strided view per offset, or by a gather of those rows where the window is clipped
+    at an array end (indices clipped to the array repeat its end rows, which lie in the clipped window anyway), so
+    the result is exactly that of the clipped window.  (A single block has no neighbours: its window is the whole
+    axis.)  No array is transposed or copied whole; min and max are exact, so any order gives the same bounds."""
     red = np.maximum if take_max else np.minimum
-    reduce = np.max if take_max else np.min
+    a = np.asarray(a)
     for axis in range(3):
-        a = np.moveaxis(a, axis, 0)
-        n = a.shape[0]
+        n = a.shape[axis]
         nb = -(-n // block)
-        full = n // block
-        parts = []
-        if full:
-            parts.append(reduce(a[:full * block].reshape(full, block, *a.shape[1:]), axis=1))
-        if full < nb:
-            parts.append(reduce(a[full * block:], axis=0, keepdims=True))
-        out = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=0)
-        if margin and nb > 1 and margin <= block:
-            # the rows just below block b (b >= 1) are the last `margin` rows of block b - 1 and those just above
-            # block b (b <= nb - 2) the first rows of block b + 1: one strided view per row offset, no gather copy
-            # (where block b + 1 is the short last block, indices clipped to row n - 1, which is its own row)
-            below = above = None
-            for k in range(margin):
-                r = a[block - 1 - k: block * (nb - 1) - k: block]
-                below = r if below is None else red(below, r)
-                last = block * (nb - 1) + k
-                r = a[block + k: last + 1: block] if last < n else a[np.minimum(block * np.arange(1, nb) + k, n - 1)]
-                above = r if above is None else red(above, r)
-            out[1:] = red(out[1:], below)
-            out[:-1] = red(out[:-1], above)
-        elif margin and nb > 1:
-            starts = np.arange(nb) * block
-            ends = np.minimum(starts + block, n)
-            off = np.arange(1, margin + 1)
-            for rows in ((starts[:, None] - off[None, :]), (ends[:, None] - 1 + off[None, :])):
-                g = a[np.clip(rows, 0, n - 1).ravel()]
-                out = red(out, reduce(g.reshape(nb, margin, *a.shape[1:]), axis=1))
-        a = np.moveaxis(out, 0, axis)
+
+        def rows(start, stop=None, step=block):
+            sl = [slice(None)] * 3
+            sl[axis] = slice(start, stop, step)
+            return a[tuple(sl)]
+
+        out = rows(0).copy()                        # row 0 of every block
+        for k in range(1, min(block, n)):
+            r = rows(k)                             # row k of every block that has one (the short last may not)
+            o = out[tuple(slice(0, r.shape[axis]) if d == axis else slice(None) for d in range(3))]
+            red(o, r, out=o)
+        if margin and nb > 1:
+            head = tuple(slice(1, None) if d == axis else slice(None) for d in range(3))
+            tail = tuple(slice(0, nb - 1) if d == axis else slice(None) for d in range(3))
+            for k in range(1, margin + 1):
+                below = block * np.arange(1, nb) - k        # row k below blocks 1 .. nb-1
+                above = block * np.arange(1, nb) - 1 + k    # row k above blocks 0 .. nb-2
+                for idx, dst in ((below, head), (above, tail)):
+                    if idx[0] >= 0 and idx[-1] <= n - 1:
+                        r = rows(int(idx[0]), int(idx[-1]) + 1)
+                    else:
+                        r = np.take(a, np.clip(idx, 0, n - 1), axis=axis)
+                    red(out[dst], r, out=out[dst])
+        a = out
     return np.ascontiguousarray(a)
 
 
