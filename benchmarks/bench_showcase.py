@@ -15,7 +15,12 @@ flame's box; luminance >= 10 % of the 90th percentile of such pixels).  Also lis
 
 Usage::
 
-    python benchmarks/bench_showcase.py [--quick] [--seconds S] [--only NAME] [--estimators default,mis-4,point]
+    python benchmarks/bench_showcase.py [--quick] [--size WxH] [--seconds S] [--only NAME]
+        [--estimators default,mis-4,point,patches,no-patches]
+
+``patches`` / ``no-patches``: the showcase's settings with bright surface patches sampled at bounce origins of depth
+< min(bounces, 2) and 1 light sample at bounce points / without patches and with ``light_samples`` at bounce points
+(:mod:`flamespec.render.patch_lights`; the pre-pass counts in the time).
 """
 
 from __future__ import annotations
@@ -61,16 +66,20 @@ def main(argv=None) -> int:
     ap.add_argument("--only", choices=list(SHOWCASES), help="one showcase")
     ap.add_argument("--estimators", default="default,mis-4,point", help="comma-separated: default, mis-4, point")
     ap.add_argument("--out", help="write the table here (default: results/showcase-run.md; not with --quick)")
+    ap.add_argument("--size", help="WxH pixels (default 640x480, 160x120 with --quick)")
     a = ap.parse_args(argv)
     W, H = (160, 120) if a.quick else (640, 480)
+    if a.size:
+        W, H = (int(x) for x in a.size.lower().split("x"))
     budget = a.seconds or (10.0 if a.quick else 60.0)
     uptime = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
     lines = [f"# Lit scenes: noise vs time, equal time (benchmarks/bench_showcase.py{' --quick' if a.quick else ''})",
              "", f"{W}x{H} pixels, XYZ mode, numba, {budget:g} s per showcase and estimator (one-sample passes "
              f"until the budget is spent; the guide's pre-pass counts in it). `uptime` before: {uptime}.", "",
              "| showcase | estimator | light samples / bounces / guide, QMC | passes | time [s] | s / pass (wall / CPU) | "
-             "rel. RMS noise (lit surfaces) | passes for 2 % | s for 2 % (wall / CPU) |",
-             "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+             "rel. RMS noise (lit surfaces) | per pass | pre-pass [s] (wall / CPU) | passes for 2 % | "
+             "s for 2 % (wall / CPU) |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name in ([a.only] if a.only else list(SHOWCASES)):
         sc = SHOWCASES[name](width=W, height=H, spp=1)
         medium, _ = build_medium(sc.volume, "xyz", RenderOptions(mode="xyz").spectral)
@@ -78,9 +87,12 @@ def main(argv=None) -> int:
         mask = None
         tiny = sc.camera.__class__(**{**dataclasses.asdict(sc.camera), "width": 8, "height": 6})
         for est in a.estimators.split(","):
-            if est == "default":
+            if est in ("default", "patches", "no-patches"):
                 t0, c0 = time.perf_counter(), time.process_time()
-                tracer = sc.guided(base)
+                s2 = sc if est == "default" else (
+                    dataclasses.replace(sc, patches=0, indirect_light_samples=None) if est == "no-patches" else
+                    dataclasses.replace(sc, patches=min(sc.bounces, 2), indirect_light_samples=1))
+                tracer = s2.guided(base)
                 tg, cg = time.perf_counter() - t0, time.process_time() - c0
             else:
                 tracer = dataclasses.replace(base, estimator="mis" if est == "mis-4" else "point", light_samples=4,
@@ -93,9 +105,11 @@ def main(argv=None) -> int:
                                         box=(sc.volume.bounds_min, sc.volume.bounds_max))
             noise = relative_rms_noise(ea, eb, mask)
             need = int(np.ceil(n * (noise / 0.02) ** 2))
-            g = ("guide" if tracer.guide is not None else "-") + (", QMC" if tracer.quasi_random else "")
+            g = ("guide" if tracer.guide is not None else "-") + (", QMC" if tracer.quasi_random else "") + \
+                (", patches" if tracer.patch_lights is not None else "")
             lines.append(f"| {name} | {est} | {tracer.light_samples} / {tracer.bounces} / {g} | {n} | {t + tg:.1f} | "
-                         f"{t / n:.2f} / {c / n:.2f} | {noise:.1%} | {need} | {need * t / n + tg:.0f} / "
+                         f"{t / n:.2f} / {c / n:.2f} | {noise:.1%} | {noise * np.sqrt(n):.3f} | {tg:.1f} / {cg:.1f} | "
+                         f"{need} | {need * t / n + tg:.0f} / "
                          f"{need * c / n + cg:.0f} |")
             print(lines[-1], flush=True)
     lines += ["", f"Load after: {os.getloadavg()[0]:.2f} (2 cores shared by several sessions)."]

@@ -168,6 +168,10 @@ _REFS = (
               "10.1145/2601097.2601203"),
     Reference("Mueller et al. 2017", "Mueller, T., Gross, M., Novak, J.", 2017, "Practical path guiding for "
               "efficient light-transport simulation", "Computer Graphics Forum 36(4), 91-100", "10.1111/cgf.13227"),
+    Reference("Shirley et al. 1996", "Shirley, P., Wang, C., Zimmerman, K.", 1996, "Monte Carlo techniques for "
+              "direct lighting calculations", "ACM TOG 15(1), 1-36", "10.1145/226150.226151"),
+    Reference("Hesterberg 1995", "Hesterberg, T.", 1995, "Weighted average importance sampling and defensive "
+              "mixture distributions", "Technometrics 37(2), 185-194", "10.1080/00401706.1995.10484303"),
     Reference("Harris 1978", "Harris, F. J.", 1978, "On the use of windows for harmonic analysis with the discrete "
               "Fourier transform", "Proc. IEEE 66, 51-83", "10.1109/PROC.1978.10837"),
     Reference("colour-science", "Mansencal, T. et al.", 2024, "Colour: colour science for Python",

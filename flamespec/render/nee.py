@@ -87,7 +87,9 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     (guide training; trained on ``Tr L_in`` alone the guide measured worse on the pool-fire floor, 0.64 vs 0.48
     relative std per pass).  ``qmc``: ``(PassSequence, pixel of each point)`` (:mod:`flamespec.render.qmc`) -- the
     light strata's offsets (base 2) and the cosine direction (bases 3, 5) of the first hit are taken from each pixel's
-    rotated Halton sequence over the passes instead of ``rng``.
+    rotated Halton sequence over the passes instead of ``rng``.  With ``tracer.patch_lights``
+    (:mod:`flamespec.render.patch_lights`) bounce origins also sample bright surface patches, balance-weighted
+    against the BSDF ray.
     """
     p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     nrm = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
@@ -103,6 +105,9 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     p, nrm, a = p[live], nrm[live], alb[live]
     m = live.size
     guide = tracer.guide
+    lights = getattr(tracer, "patch_lights", None)
+    if lights is not None and not (depth < tracer.bounces and depth < lights.depth and tracer.has_geometry):
+        lights = None
     U = None
     if qmc is not None and depth == 0:
         seq, pix = qmc
@@ -161,10 +166,22 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
         gb = go[b_rows]
         f = (cos[gb] / np.pi) / pB[gb]
         if depth < tracer.bounces:
-            out[own] += a[own] * (Tr[b_rows] * Lin) * f[:, None]
+            fi = f
+            if lights is not None and hit is not None:                  # balance heuristic with the patch samples
+                hm = np.flatnonzero(hit.mask[b_rows])
+                fi = f.copy()
+                r = b_rows[hm]
+                pp = lights.solid_angle_pdf(hit.tri[r], hit.u[r], hit.v[r], o2[r], hit.position[r])
+                fi[hm] = (cos[gb[hm]] / np.pi) / (pB[gb[hm]] + lights.samples * pp)
+            out[own] += a[own] * (Tr[b_rows] * Lin) * fi[:, None]
         if record is not None:
             rad = Le[b_rows] + Tr[b_rows] * Lin
             lum = rad[:, 1] if tracer.medium.tables.channel_kind == "xyz" else rad.sum(axis=1)
             record.append((P[gb], D[gb], np.maximum(lum, 0.0) * np.pi * f))
+    if lights is not None:
+        def bsdf_pdf(rows, d):
+            c = np.maximum(np.sum(nrm[rows] * d, axis=1), 0.0)
+            return c / np.pi if guide is None else guide.mixture_pdf(cells[rows], nrm[rows], d)
+        out += lights.indirect(tracer, p, nrm, a, rng, depth, bsdf_pdf)
     Lo[live] = out
     return Lo

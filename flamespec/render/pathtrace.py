@@ -268,6 +268,7 @@ class PathTracer:
     indirect_light_samples: int | None = None
     guide: object = None
     quasi_random: bool = False
+    patch_lights: object = None     # bright patches sampled at bounce origins (:mod:`flamespec.render.patch_lights`)
 
     def __post_init__(self):
         object.__setattr__(self, "_bg", resolve_background(self.background, self.medium.n_channels))

@@ -36,6 +36,7 @@ from flamespec.render.geometry import (
 )
 from flamespec.render.guiding import train_guide
 from flamespec.render.options import RenderOptions
+from flamespec.render.patch_lights import build_patch_lights
 from flamespec.render.pathtrace import PathTracer
 from flamespec.render.pixel_filter import pixel_sample_offsets
 from flamespec.transport.medium import Medium
@@ -92,6 +93,11 @@ class ShowcaseScene:
     quasi_random : bool
         Light strata and cosine directions of the first hit from rotated Halton sequences over the passes
         (:mod:`flamespec.render.qmc`).
+    patches : int
+        Sample bright surface patches at bounce origins of depth < ``patches`` (0: off; 1: the surfaces the camera
+        sees; :mod:`flamespec.render.patch_lights`, a pre-pass estimates their light).
+    indirect_light_samples : int or None
+        Light samples at bounce points (None: ``light_samples``).
     step_fraction : float
         Camera-ray march step (fraction of the smallest voxel edge).
     description : str
@@ -110,6 +116,8 @@ class ShowcaseScene:
     extra: dict = field(default_factory=dict)
     guide: bool = False
     quasi_random: bool = True
+    patches: int = 0
+    indirect_light_samples: int | None = None
 
     def tracer(self, medium, *, backend: str = DEFAULT_BACKEND):
         """The :class:`~flamespec.render.pathtrace.PathTracer` of this scene for a given medium."""
@@ -120,13 +128,17 @@ class ShowcaseScene:
             n = refractive_index_grid(self.volume, exaggerate=self.refraction_exaggerate)
             refr = refractive_field(n, medium.grid)
         return PathTracer(medium, scene, refraction=refr, light_samples=self.light_samples, bounces=self.bounces,
-                          step_fraction=self.step_fraction, backend=backend, quasi_random=self.quasi_random)
+                          step_fraction=self.step_fraction, backend=backend, quasi_random=self.quasi_random,
+                          indirect_light_samples=self.indirect_light_samples)
 
     def guided(self, tracer, *, seed: int = 0):
-        """``tracer`` with the BSDF-ray guide learned for this scene's camera (unchanged when ``guide`` is off)."""
-        if not self.guide:
-            return tracer
-        return replace(tracer, guide=train_guide(tracer, self.camera, seed=seed))
+        """``tracer`` with its pre-pass data: the BSDF-ray guide learned for this scene's camera (when ``guide``) and
+        the bright-patch distribution (when ``patches``); unchanged when both are off."""
+        if self.guide:
+            tracer = replace(tracer, guide=train_guide(tracer, self.camera, seed=seed))
+        if self.patches and tracer.bounces > 0:
+            tracer = replace(tracer, patch_lights=build_patch_lights(tracer, seed=seed, depth=self.patches))
+        return tracer
 
     def render(self, options: RenderOptions = RenderOptions(mode="xyz"), *, medium: Medium | None = None,
                threads: int | None = None, progress: bool = True) -> ShowcaseResult:
