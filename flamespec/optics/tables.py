@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from flamespec.backend import DEFAULT_BACKEND, resolve_backend
 from flamespec.databases import catalogue as cat
 from flamespec.errors import OptionError, UnknownSpeciesError, ValidationError
 from flamespec.optics.colorimetry import cmf_bin_weights, radiance_to_XYZ
@@ -54,7 +55,7 @@ from flamespec.spectra.cross_sections import species_table
 from flamespec.spectra.deposit import PROFILES
 from flamespec.spectra.grid import SpectralGrid
 from flamespec.spectra.planck import planck_radiance_band
-from flamespec.spectra.populations import ionization_equilibrium
+from flamespec.spectra.populations import ionization_fractions, saha_ratio
 from flamespec.spectra.refinement import refine_around_lines, suggest_refinement
 from flamespec.spectra.soot import SOOT_MODELS, soot_absorption_coefficient
 from flamespec.validate import require_bool, require_choice, require_int, require_number
@@ -404,19 +405,23 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
 def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool):
     """Densities of the neutral and (``with_ion``) the ion stage, ``n x_neutral`` and ``n x_ion``, of
     :func:`~flamespec.spectra.populations.ionization_equilibrium` with the partition functions interpolated in 1/T
-    from the nodes ``Tn``.  Every step is voxel by voxel, so a 3-D field is done one x-plane at a time into the two
-    result arrays (the same numbers as on the whole field, without a dozen whole-field temporaries: at 256^3 each
-    is 62 MB); the results are read-only (a medium shares them)."""
+    from the nodes ``Tn`` (``np.interp``'s numbers; compiled, both tables in one pass, where numba is installed:
+    :mod:`flamespec.optics.interp_numba`).  Every step is voxel by voxel, so a 3-D field is done one x-plane at a
+    time into the two result arrays (the same numbers as on the whole field, without a dozen whole-field
+    temporaries: at 256^3 each is 62 MB); the results are read-only (a medium shares them)."""
     Zn_nodes = sp.partition(Tn)[::-1]
     Zi_nodes = np.asarray(sp.ion_partition(Tn))[::-1]
+    if np.any(n < 0) or np.any(np.asarray(background) < 0):
+        raise ValidationError("number densities must be >= 0 m^-3")
+    interp = _interp_pair()
 
     def split(Ti, ni, out_neutral, out_ion):
-        inv = 1.0 / np.maximum(Ti, 1e-300)
-        state = ionization_equilibrium(Ti, ni, np.interp(inv, inv_Tn, Zn_nodes), np.interp(inv, inv_Tn, Zi_nodes),
-                                       sp.ionization_energy, background)
-        np.multiply(ni, state.neutral_fraction, out=out_neutral)
+        zn, zi = interp(1.0 / np.maximum(Ti, 1e-300), inv_Tn, Zn_nodes, Zi_nodes)
+        y, x = ionization_fractions(saha_ratio(Ti, zn, zi, sp.ionization_energy), ni, background,
+                                    ion=out_ion is not None)
+        np.multiply(ni, y, out=out_neutral)
         if out_ion is not None:
-            np.multiply(ni, state.ion_fraction, out=out_ion)
+            np.multiply(ni, x, out=out_ion)
 
     neutral = np.empty(T.shape)
     ion = np.empty(T.shape) if with_ion else None
@@ -429,6 +434,14 @@ def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool):
         if a is not None:
             a.flags.writeable = False
     return neutral, ion
+
+
+def _interp_pair():
+    """``(x, xp, fp1, fp2) -> (np.interp(x, xp, fp1), np.interp(x, xp, fp2))``: compiled where numba is installed."""
+    if resolve_backend(DEFAULT_BACKEND) == "numba":
+        from flamespec.optics import interp_numba
+        return interp_numba.interp_pair
+    return lambda x, xp, fp1, fp2: (np.interp(x, xp, fp1), np.interp(x, xp, fp2))
 
 
 def scene_spectra(fields: dict[str, np.ndarray], T_min: float, T_max: float, pressure: float, path_length: float,

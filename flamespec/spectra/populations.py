@@ -23,7 +23,8 @@ from flamespec.errors import ValidationError
 from flamespec.spectra.partition import check_temperature, boltzmann_factor
 
 __all__ = ["evaluate_partition", "boltzmann_fraction", "saha_ratio", "neutral_fraction_given_electron_density",
-           "IonizationState", "ionization_equilibrium", "ionization_equilibrium_from_pressure", "with_line_axis"]
+           "IonizationState", "ionization_equilibrium", "ionization_fractions", "ionization_equilibrium_from_pressure",
+           "with_line_axis"]
 
 
 def evaluate_partition(Z, T) -> np.ndarray:
@@ -196,16 +197,26 @@ def ionization_equilibrium(T, n_total, Z_neutral, Z_ion, ionization_energy,
     b = np.asarray(n_e_background, dtype=float)
     if np.any(n < 0) or np.any(b < 0):
         raise ValidationError("number densities must be >= 0 m^-3")
-    S = saha_ratio(T, Z_neutral, Z_ion, ionization_energy)
+    y, x = ionization_fractions(saha_ratio(T, Z_neutral, Z_ion, ionization_energy), n, b)
+    return IonizationState(y, x, x * n + b)
+
+
+def ionization_fractions(S, n_total, n_e_background=0.0, *, ion: bool = True):
+    """(neutral fraction, ion fraction) of :func:`ionization_equilibrium` from the Saha function ``S`` already
+    evaluated (:func:`saha_ratio`), without checking the densities (the caller has: n, b >= 0); the ion fraction is
+    None with ``ion=False`` (not computed).  The root forms of :func:`ionization_equilibrium` (Press et al. 2007,
+    eqs. 5.6.4-5.6.5)."""
+    n = np.asarray(n_total, dtype=float)
+    b = np.asarray(n_e_background, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         B = b + S
         sqrt_D = np.hypot(B, 2.0 * np.sqrt(n) * np.sqrt(S))
-        x = 2.0 * S / (B + sqrt_D)
+        x = 2.0 * S / (B + sqrt_D) if ion else None
         y = 2.0 * (n + b) / (2.0 * n + B + sqrt_D)
     zero = S == 0.0
-    x = np.where(zero, 0.0, x)
-    y = np.where(zero, 1.0, y)
-    return IonizationState(y, x, x * n + b)
+    if ion:
+        x = np.where(zero, 0.0, x)
+    return np.where(zero, 1.0, y), x
 
 
 def ionization_equilibrium_from_pressure(T, p, mole_fraction, Z_neutral, Z_ion, ionization_energy,
