@@ -130,8 +130,14 @@ def fractal_noise(shape, spacing, integral_scale, seed: int = 0, exponent: float
         sd = sfft.irfftn(spec, s=fine, axes=(0, 1, 2), workers=_FFT_WORKERS).std()
         return _evaluate_spectrum(spec, fine, shape, 1.0 / sd if sd > 0 else 1.0)
     spec = _noise_spectrum(shape, spacing, integral_scale, seed, exponent, shift)
-    f = sfft.irfftn(spec, s=shape, axes=(0, 1, 2), workers=_FFT_WORKERS, overwrite_x=True)
+    # irfftn(spec, s=shape) step by step, as pocketfft runs it (complex inverse transforms along x, then y, then the
+    # real one along z, then the 1/N factor), bit for bit, but the x and y transforms in place in spec (ours alone):
+    # irfftn itself would copy it into a second complex full-size array first
+    for axis in (0, 1):
+        spec = sfft.ifft(spec, axis=axis, norm="forward", overwrite_x=True, workers=_FFT_WORKERS)
+    f = sfft.irfft(spec, n=shape[2], axis=2, norm="forward", workers=_FFT_WORKERS)
     del spec                # its memory takes std's temporary
+    f *= float(1 / np.longdouble(np.prod(shape)))     # pocketfft's factor, 1/N in long double rounded to double
     sd = f.std()
     if sd > 0:
         f /= sd
