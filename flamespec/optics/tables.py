@@ -333,7 +333,7 @@ def _scene_model(name: str, window, options: SpectralOptions):
 
 def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
                     electron_density_background: float = DEFAULT_ELECTRON_DENSITY,
-                    n_temperatures: int = 1024) -> tuple[dict[str, np.ndarray], dict[str, str]]:
+                    n_temperatures: int = 1024, stack_rows: int = 0) -> tuple[dict[str, np.ndarray], dict[str, str]]:
     """Weights of each absorber over the grid: number density of each ion stage [m^-3], f_v for soot.
 
     The element's total density is split between the neutral and singly ionised stage by the Saha equation with
@@ -356,6 +356,9 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
         Soot volume fraction f_v (dimensionless).
     electron_density_background : float
         Electrons from the flame's chemi-ionisation [m^-3].
+    stack_rows : int
+        > 0: the ion stages' fields are rows 0, 1, ... (in ``fields`` order) of one array with this many rows
+        left after them, for a weight stack without copies (:func:`flamespec.render.assemble.build_medium`).
 
     Returns
     -------
@@ -365,7 +368,7 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
     T = np.asarray(temperature, dtype=float)
     fields: dict[str, np.ndarray] = {}
     skipped: dict[str, str] = {}
-    saha = None                 # what every element's Saha split shares, computed for the first one
+    todo = []                   # the elements to split by the Saha balance: (n, species, neutral, ion or None)
     for key, n in number_density.items():
         n = np.broadcast_to(np.asarray(n, dtype=float), T.shape)
         if not np.any(n > 0):
@@ -386,14 +389,21 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
         if sp is None:
             skipped[key] = f"no line list of {neutral}"
             continue
-        if saha is None:
-            Tpos = T[T > 0] if T.ndim == 0 or float(T.min()) <= 0 else T     # T.min() of T > 0 is Tpos.min()
-            Tn = temperature_nodes(max(float(Tpos.min()), 1.0) if Tpos.size else 1.0, float(T.max()), n_temperatures)
-            saha = (Tn, 1.0 / Tn[::-1])
-        fields[neutral], fields[ion] = _saha_split(T, n, sp, *saha, electron_density_background, ion in stages)
+        todo.append((n, sp, neutral, ion if ion in stages else None))
+        fields.update({s: None for s in todo[-1][2:] if s is not None})      # placeholders keep the order
         if ion not in stages:
-            del fields[ion]
             skipped[ion] = "no bundled line list of the ion (its density is still in the Saha balance)"
+    if todo:
+        Tpos = T[T > 0] if T.ndim == 0 or float(T.min()) <= 0 else T     # T.min() of T > 0 is Tpos.min()
+        Tn = temperature_nodes(max(float(Tpos.min()), 1.0) if Tpos.size else 1.0, float(T.max()), n_temperatures)
+        rows = [s for _, _, *st in todo for s in st if s is not None]
+        buf = np.empty((len(rows) + stack_rows,) + T.shape) if stack_rows > 0 else None
+        out = {s: None if buf is None else buf[i] for i, s in enumerate(rows)}
+        for n, sp, neutral, ion in todo:
+            fields[neutral], i_f = _saha_split(T, n, sp, Tn, 1.0 / Tn[::-1], electron_density_background,
+                                               ion is not None, out[neutral], out.get(ion))
+            if ion is not None:
+                fields[ion] = i_f
     fv = None if soot_volume_fraction is None else np.asarray(soot_volume_fraction, dtype=float)
     if fv is not None and np.any(fv > 0):
         fields["soot"] = fv
@@ -402,13 +412,13 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
     return fields, skipped
 
 
-def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool):
+def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool, out_neutral=None, out_ion=None):
     """Densities of the neutral and (``with_ion``) the ion stage, ``n x_neutral`` and ``n x_ion``, of
     :func:`~flamespec.spectra.populations.ionization_equilibrium` with the partition functions interpolated in 1/T
     from the nodes ``Tn`` (``np.interp``'s numbers; compiled, both tables in one pass, where numba is installed:
     :mod:`flamespec.optics.interp_numba`).  Every step is voxel by voxel, so a 3-D field is done one x-plane at a
-    time into the two result arrays (the same numbers as on the whole field, without a dozen whole-field
-    temporaries: at 256^3 each is 62 MB); the results are read-only (a medium shares them)."""
+    time into the two result arrays (``out_*`` or new; the same numbers as on the whole field, without a dozen
+    whole-field temporaries: at 256^3 each is 62 MB); the results are read-only (a medium shares them)."""
     Zn_nodes = sp.partition(Tn)[::-1]
     Zi_nodes = np.asarray(sp.ion_partition(Tn))[::-1]
     if np.any(n < 0) or np.any(np.asarray(background) < 0):
@@ -423,8 +433,8 @@ def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool):
         if out_ion is not None:
             np.multiply(ni, x, out=out_ion)
 
-    neutral = np.empty(T.shape)
-    ion = np.empty(T.shape) if with_ion else None
+    neutral = np.empty(T.shape) if out_neutral is None else out_neutral
+    ion = (np.empty(T.shape) if out_ion is None else out_ion) if with_ion else None
     if T.ndim == 3:
         for i in range(T.shape[0]):
             split(T[i], n[i], neutral[i], None if ion is None else ion[i])

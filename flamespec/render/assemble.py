@@ -40,7 +40,8 @@ def build_medium(volume, mode: str = "spectral", options: SpectralOptions = Spec
 
     volume = volume.drop_empty()
     fields, skipped = absorber_fields(volume.temperature, volume.number_density, volume.soot_volume_fraction,
-                                      electron_density_background=options.electron_density_background)
+                                      electron_density_background=options.electron_density_background,
+                                      stack_rows=1)
     T = volume.temperature
     T_lo = float(T.min())
     if T_lo <= 0:
@@ -54,9 +55,10 @@ def build_medium(volume, mode: str = "spectral", options: SpectralOptions = Spec
     spectra = SceneSpectra(spectra.grid, spectra.temperature, spectra.names, spectra.kappa, spectra.emission,
                            spectra.cmf, skipped, spectra.report, spectra.seconds)
     shape = tuple(T.shape)
+    weights = _row_stack([fields[n] for n in spectra.names])
     if len(spectra.names) == 1 and not fields[spectra.names[0]].flags.writeable:
         weights = fields[spectra.names[0]][None]      # the volume's own read-only field (e.g. soot): no copy
-    else:
+    elif weights is None:
         weights = np.stack([fields[n] for n in spectra.names]) if spectra.names else np.zeros((0,) + shape)
         weights.flags.writeable = False  # ours alone: Medium shares it instead of copying
     grid = GridSpec(volume.bounds_min, volume.bounds_max, shape)
@@ -68,3 +70,21 @@ def build_medium(volume, mode: str = "spectral", options: SpectralOptions = Spec
                               np.zeros((1, spectra.temperature.size, nC)), ("empty",), tables.channel_kind)
         weights = np.zeros((1,) + shape)
     return Medium(grid, T, weights, tables), spectra
+
+
+def _row_stack(arrays):
+    """The weight stack of ``arrays`` without copying the ion stages: when all but possibly the last are rows
+    0, 1, ... of the array that :func:`absorber_fields` (``stack_rows=1``) wrote them into, the last (soot) is
+    copied into the row after them and that array is the stack (read-only from then on); else None."""
+    buf = arrays[0].base if arrays and isinstance(arrays[0], np.ndarray) else None
+    if not isinstance(buf, np.ndarray) or buf.ndim != 4 or not buf.flags.writeable or len(arrays) > buf.shape[0]:
+        return None
+    k = 0                                       # the leading arrays that are rows 0, 1, ... of buf
+    while k < len(arrays) and arrays[k].base is buf and arrays[k].ctypes.data == buf[k].ctypes.data:
+        k += 1
+    if k < len(arrays) - 1:
+        return None
+    if k < len(arrays):
+        buf[k] = arrays[k]
+    buf.flags.writeable = False
+    return buf[:len(arrays)]

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from flamespec.errors import ValidationError
+from flamespec.optics.tables import absorber_fields
 from flamespec.render.assemble import build_medium
 from flamespec.render.pool_fires import pool_fire
 from flamespec.render.volume import Volume
@@ -81,3 +82,18 @@ def test_soot_only_medium_shares_the_volume_fields():
     assert spectra.names == ("soot",)
     assert np.shares_memory(med.weights, v.soot_volume_fraction) and med.temperature is v.temperature
     np.testing.assert_array_equal(med.weights[0], v.soot_volume_fraction)
+
+
+@pytest.mark.parametrize("metals", [("Na",), ("Na", "Ba")])
+def test_ion_stages_are_written_into_the_weight_stack(metals):
+    # the Saha split writes each stage into its row of the medium's weights (soot copied after them): the same
+    # numbers as stacking the separately computed fields, with the rows' memory shared
+    v = pool_fire(24)
+    co2 = v.number_density["CO2"]
+    nd = {**v.number_density, **{m: 1e18 / co2.max() * co2 for m in metals}}
+    seeded = Volume(v.bounds_min, v.bounds_max, v.temperature, v.pressure, nd, v.soot_volume_fraction)
+    med, spectra = build_medium(seeded, "spectral")
+    assert spectra.names[-1] == "soot" and len(spectra.names) >= 1 + len(metals)
+    fields, _ = absorber_fields(seeded.temperature, seeded.number_density, seeded.soot_volume_fraction)
+    np.testing.assert_array_equal(med.weights, np.stack([fields[n] for n in spectra.names]))
+    assert not med.weights.flags.writeable and med.weights.base is not None
