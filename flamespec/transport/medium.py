@@ -26,7 +26,7 @@ empty-space skipping is :mod:`flamespec.transport.majorant`.  Both are re-export
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 import functools
 from dataclasses import dataclass
 
@@ -205,12 +205,14 @@ class Medium:
         if W.shape != (self.tables.n_absorbers, *shape):
             raise ValidationError(
                 f"weights must be (nA={self.tables.n_absorbers}, {shape[0]}, {shape[1]}, {shape[2]}), got {W.shape}")
-        if not np.all(np.isfinite(T)) or np.any(T <= 0):
+        # one min and one max pass per field (NaN propagates through both, +-inf shows in one of them)
+        tmin, tmax = (float(T.min()), float(T.max())) if T.size else (1.0, 1.0)
+        if not (np.isfinite(tmin) and np.isfinite(tmax)) or tmin <= 0:
             raise ValidationError("temperature field must be finite and positive [K]")
-        if not np.all(np.isfinite(W)) or np.any(W < 0):
+        wmin, wmax = (float(W.min()), float(W.max())) if W.size else (0.0, 0.0)
+        if not (np.isfinite(wmin) and np.isfinite(wmax)) or wmin < 0:
             raise ValidationError("absorber weights must be finite and >= 0")
         Tg = self.tables.temperature
-        tmin, tmax = float(T.min()), float(T.max())
         if tmin < Tg[0] or tmax > Tg[-1]:
             raise ValidationError(
                 f"temperature field spans [{tmin:g}, {tmax:g}] K but the tables cover only "
@@ -242,7 +244,9 @@ class Medium:
 
     def with_majorant(self, block: int = 8) -> "Medium":
         """This medium with a majorant grid attached (built by :func:`build_majorant`)."""
-        return dataclasses.replace(self, majorant=build_majorant(self, block=block))
+        m = copy.copy(self)     # fields and tables as validated when this medium was built: not checked again
+        object.__setattr__(m, "majorant", build_majorant(self, block=block))
+        return m
 
 
 def coefficients_at(medium: Medium, points) -> tuple[np.ndarray, np.ndarray]:

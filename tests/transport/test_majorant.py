@@ -4,7 +4,10 @@
 import numpy as np
 import pytest
 
-from flamespec.transport.majorant import block_extremum, range_max
+from flamespec.errors import ValidationError
+from flamespec.transport.grid import GridSpec
+from flamespec.transport.majorant import block_extremum, build_majorant, range_max
+from flamespec.transport.medium import Medium, MediumTables
 
 
 def _brute(a, block, margin, take_max):
@@ -31,3 +34,37 @@ def test_range_max_equals_slices(n):
     lo = rng.integers(0, n, 500)
     hi = np.minimum(lo + rng.integers(0, n, 500), n - 1)
     np.testing.assert_array_equal(range_max(v, lo, hi), [v[a:b + 1].max() for a, b in zip(lo, hi)])
+
+
+def _small_medium(T=None, W=None):
+    rng = np.random.default_rng(11)
+    shape = (5, 6, 7)
+    tab = MediumTables(np.linspace(300.0, 2500.0, 9), rng.random((2, 9, 3)), rng.random((2, 9, 3)), ("a", "b"))
+    T = 300.0 + 2200.0 * rng.random(shape) if T is None else T
+    W = rng.random((2, *shape)) if W is None else W
+    return Medium(GridSpec([0.0, 0.0, 0.0], [0.1, 0.1, 0.1], shape), T, W, tab)
+
+
+def test_with_majorant_keeps_the_validated_fields():
+    m = _small_medium()
+    mm = m.with_majorant(2)
+    assert m.majorant is None and mm.majorant.shape == (3, 3, 4)
+    assert mm.temperature is m.temperature and mm.weights is m.weights and mm.tables is m.tables
+    np.testing.assert_array_equal(mm.majorant.kappa_max, build_majorant(m, 2).kappa_max)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf, -1.0, 0.0])
+def test_medium_rejects_every_bad_temperature(bad):
+    # the checks are one min and one max pass per field: NaN, +-inf and out-of-range values anywhere still fail
+    T = _small_medium().temperature.copy()
+    T[4, 5, 6] = bad
+    with pytest.raises(ValidationError, match="temperature field must be finite and positive"):
+        _small_medium(T=T)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf, -1e-300])
+def test_medium_rejects_every_bad_weight(bad):
+    W = _small_medium().weights.copy()
+    W[1, 0, 3, 2] = bad
+    with pytest.raises(ValidationError, match="absorber weights must be finite and >= 0"):
+        _small_medium(W=W)
