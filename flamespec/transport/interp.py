@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["voxel_coordinate", "axis_cell", "upper_node", "lerp", "mix", "mix_bound", "node_weights", "node_pair", "node_sum", "trilinear", "trilinear_field",
-           "grid_cells", "table_inverse_spacing", "table_fraction", "table_position", "table_guess", "table_interval", "table_grid_map",
+           "grid_cells", "table_inverse_spacing", "table_fraction", "table_position", "table_guess", "table_interval", "table_interval_checked", "table_grid_map",
            "TABLE_GRID_GENERAL", "TABLE_GRID_UNIFORM_T", "TABLE_GRID_UNIFORM_INV_T"]
 
 #: Kinds of table temperature grid returned by :func:`table_grid_map` (fast O(1) table index for the first
@@ -221,6 +221,21 @@ def table_interval(tg, inv_dt, kind, origin, inv_step, T):
         i = np.searchsorted(tg, T, side="right") - 1
         i = min(max(i, 0), n - 2)
     return i, table_fraction(tg, inv_dt, i, T)
+
+
+def table_interval_checked(tg, inv_dt, kind, origin, inv_step, T):
+    """Branch-free form of :func:`table_interval` for a scalar ``T`` (the batched kernel's lanes): the O(1) guess
+    :func:`table_guess` clamped to ``[0, nT-2]``, moved at most one node down and one up, its fraction
+    (:func:`table_fraction`), and whether it is verified to be :func:`table_interval`'s interval
+    (``tg[i] <= T < tg[i+1]``, the first interval when ``T < tg[1]``, the last when ``T >= tg[nT-2]``).  On
+    uniform grids the guess is off by at most one node (:func:`table_grid_map`), so it always verifies; where it
+    does not (general grids), the caller takes :func:`table_interval`."""
+    n = tg.shape[0]
+    i = int(min(max(table_guess(kind, origin, inv_step, T), 0.0), n - 2.0))
+    i -= (i > 0) & (tg[i] > T)
+    i += (i < n - 2) & (tg[i + 1] <= T)
+    ok = ((i == 0) | (tg[i] <= T)) & ((i == n - 2) | (tg[i + 1] > T))
+    return i, table_fraction(tg, inv_dt, i, T), ok
 
 
 def table_grid_map(tgrid) -> tuple:

@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 __all__ = ["phi", "phi_series", "phi_closed", "exp_neg", "exp_phi", "segment_transmittance", "segment_source",
-           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "segment_end", "segment_midpoint",
+           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "thin_series", "thin_parts", "segment_end", "segment_midpoint",
            "add_background", "TAU_SERIES"]
 
 #: Below this optical depth :func:`phi` uses its Taylor series (8 terms, truncation error < tau^8/9! <
@@ -222,12 +222,28 @@ def segment_update_thin(L, T_acc, kappa, j, ds):
     """
     tau = kappa * ds
     if tau < TAU_SERIES:
-        p = phi_series(tau)
-        e = 1.0 - tau * p
+        p, e = thin_series(tau)
     else:
         e = exp_neg(tau)
         p = phi_closed(tau, e)
     return segment_accumulate(L, T_acc, j, ds, p, e)
+
+
+def thin_series(tau):
+    """The thin-segment pair of :func:`segment_update_thin`: ``p = phi_series(tau)`` and the transmittance
+    ``1 - tau p`` (= ``exp(-tau)`` within ~1 ulp for ``tau < TAU_SERIES``; P&P eq. 3)."""
+    p = phi_series(tau)
+    return p, 1.0 - tau * p
+
+
+def thin_parts(tau, p_series, e_series):
+    """``(phi(tau), exp(-tau))`` as :func:`segment_update_thin` picks them, given :func:`thin_series` of ``tau``
+    computed beforehand (the batched kernel computes it for every sample, branch-free): the series pair below
+    :data:`TAU_SERIES`, else :func:`exp_neg` and :func:`phi_closed` (P&P eq. 3).  Scalars only."""
+    if tau < TAU_SERIES:
+        return p_series, e_series
+    e = exp_neg(tau)
+    return phi_closed(tau, e), e
 
 
 def segment_end(t_near, t_far, offset, k, ds):

@@ -12,7 +12,9 @@ steppers
     (:mod:`flamespec.transport.majorant`); ``bent`` -- velocity-Verlet chords (:mod:`flamespec.transport.verlet`)
     cut at the box by the slab test (:func:`flamespec.transport.grid.slab_axis`).
 operations
-    ``xyz`` -- three channels in registers, :func:`~flamespec.transport.rte.segment_update_thin`;
+    ``xyz`` -- three channels in registers, :func:`~flamespec.transport.rte.segment_update_thin`; with the
+    ``straight`` stepper the block walk is :func:`flamespec.transport.walk_batch.walk_xyz_block` (the same
+    walk with the samples taken 8 at a time in vectorised loops);
     ``channels`` -- any number of channels, extra extinction, transmittance only; from
     ``VECTOR_MIN_CHANNELS`` channels on the channel loop is SIMD-vectorised with ``exp_neg`` bound to
     :func:`~flamespec.transport.fastexp.exp_neg_fast`.
@@ -37,6 +39,7 @@ from flamespec.transport.majorant import block_exit, block_of, skip_to
 from flamespec.transport.rte import (add_background, is_thin, segment_end, segment_midpoint, segment_update,
                                     segment_update_optical, segment_update_thin)
 from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
+from flamespec.transport.walk_batch import walk_xyz_block
 
 __all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "walk_kernel"]
 
@@ -205,6 +208,28 @@ def _straight_next(st, r, o, d, ds, lo, inv_h, h, inv_hb, inv_hc, kmaj, emaj, ck
         return (a0, a1, ur, b, k + 1, t_block_end, skipped, ox, oy, oz, dx, dy, dz), True, px, py, pz, b - prev, \
             b < a1
     return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), False, 0.0, 0.0, 0.0, 0.0, False
+
+
+def _straight_fill(st, ds, skip, more, buf, n, width):
+    """The segments after the one :func:`_straight_next` returned, while their midpoints stay in the block it found
+    unskippable (so no skip test is due), into the lanes ``n, n+1, ... < width`` of the batched walk
+    (:mod:`flamespec.transport.walk_batch`: rows 0-2 midpoint, row 3 length).  Returns the state, the lanes
+    filled and whether another segment follows."""
+    a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz = st
+    while more and n < width:
+        b = segment_end(a0, a1, ur, k, ds)
+        mid = segment_midpoint(prev, b)
+        if skip and mid > t_block_end:
+            break
+        buf[0, n] = ray_at(ox, dx, mid)
+        buf[1, n] = ray_at(oy, dy, mid)
+        buf[2, n] = ray_at(oz, dz, mid)
+        buf[3, n] = b - prev
+        prev = b
+        k += 1
+        more = b < a1
+        n += 1
+    return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), n, more
 
 
 def _straight_finish(st, r, out_x):
@@ -479,7 +504,11 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None):
         o_start, o_segment, o_finish = OPERATIONS[operation]
         rebind = {"_step_start": start, "_step_next": nxt, "_step_finish": finish, "_op_start": o_start,
                   "_op_segment": o_segment, "_op_finish": o_finish}
-        rebind["_walk_block"] = Spec(_walk_block, rebind=rebind, **_BLOCK)
+        block = _walk_block
+        if (stepper, operation) == ("straight", "xyz"):   # samples in batches, vectorised (walk_batch)
+            rebind["_step_fill"] = _straight_fill
+            block = walk_xyz_block
+        rebind["_walk_block"] = Spec(block, rebind=rebind, **_BLOCK)
         kern = (f, f.jit(_walk, rebind=rebind, parallel=bool(parallel), nogil=True, fastmath=False,
                          error_model="numpy"))
         _KERNELS[key] = kern

@@ -180,7 +180,7 @@ def _functions(path, only_class=None):
     return [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)]
 
 
-@pytest.mark.parametrize("module, only_class", [("walk_numba.py", None), ("walk.py", None),
+@pytest.mark.parametrize("module, only_class", [("walk_numba.py", None), ("walk_batch.py", None), ("walk.py", None),
                                                 ("refractive.py", "BentSteps")])
 def test_traversal_bodies_hold_no_physics_arithmetic(module, only_class):
     fns = _functions(TRANSPORT / module, only_class)

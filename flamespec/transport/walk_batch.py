@@ -1,0 +1,266 @@
+"""The straight three-channel walk with its samples taken ``BATCH`` at a time: the kernel of ``march_numba`` in XYZ.
+
+:func:`flamespec.transport.walk_numba.walk_kernel` binds :func:`walk_xyz_block` in place of the generic block walk
+for the ``straight`` stepper with the ``xyz`` operation.  Same segments, same midpoints, same formulas and the
+same order of the compositing sums as the generic walk (P&P eq. 3 front to back), so the result agrees with it to
+rounding (measured on the 512^2 pool fire: 2.7e-16 relative; the phi series is evaluated without FMA
+contraction here) and with the numpy reference to ~1e-15.  What changes is the shape of the work:
+
+1. the straight stepper of :mod:`flamespec.transport.walk_numba` gives the next segment (skipping empty blocks)
+   and then up to ``BATCH - 1`` further segments inside the block it found unskippable (its ``fill``: no skip
+   test is needed there; the stepper functions are bound by name, ``_step_*``, as in the generic walk);
+2. three loops over the ``BATCH`` lanes without branches or loop-carried values, which LLVM vectorises (gathers of
+   the 8 cell corners, of the table rows and nodes): cell and trilinear ``T`` and weight
+   (:mod:`flamespec.transport.interp`), the table interval by :func:`flamespec.transport.interp.table_interval_checked`
+   (verified; a lane whose guess is not verified is redone by :func:`flamespec.transport.interp.table_interval`),
+   the absorber sums, optical depth and the phi series of :func:`flamespec.transport.rte.segment_update_thin`;
+3. a scalar loop that composites the lanes in order (:func:`flamespec.transport.rte.thin_parts` picks the series
+   or the closed form per channel, exactly as :func:`~flamespec.transport.rte.segment_update_thin` does) and
+   stops at the very sample where the generic walk's early termination stops.
+
+The lanes live in a stack array (:func:`stack_array`): LLVM knows it aliases none of the fields and tables, so it
+vectorises the loops without run-time overlap checks (with heap scratch arrays it does not vectorise them).
+Measured (pool fire 512^2 at 256^3, 31 M samples, XYZ, 1 thread, load ~3): 68 -> 42-45 core-ns per sample
+(benchmarks/results/march.md, "Step 11, session 3").  Nothing here computes physics itself: every formula is
+a call of a shared function (``tests/transport/test_one_copy.py`` checks this module's bodies too).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from llvmlite import ir as llvm_ir
+from numba import types as nbtypes
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+from flamespec.transport.interp import (axis_cell, mix, table_interval, table_interval_checked, trilinear,
+                                       upper_node, voxel_coordinate)
+from flamespec.transport.rte import add_background, segment_accumulate, thin_parts, thin_series
+
+__all__ = ["BATCH", "walk_xyz_block", "stack_array"]
+
+#: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
+#: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
+BATCH = 8
+#: Rows of the lane array: 0-2 midpoint, 3 length, 4-9 kappa/j of the 3 channels, 10-12 tau, 13-15 phi series,
+#: 16-18 ``1 - tau phi``, 19 table interval verified, 20-22 lower cell node, 23-25 cell fractions, 26 interval,
+#: 27 table fraction.
+ROWS = 28
+
+
+
+def _unbound(*args):
+    """Placeholder of a stepper function: :func:`flamespec.transport.walk_numba.walk_kernel` binds the real one."""
+    raise NotImplementedError("the batched walk's stepper is bound by walk_kernel()")
+
+
+_step_start = _step_next = _step_fill = _step_finish = _unbound
+
+
+@intrinsic
+def stack_array(typingctx, rows, cols):
+    """A C-contiguous float64 ``(rows, cols)`` array in the calling function's stack frame (literal sizes; not
+    zeroed).  Its memory aliases no argument, which lets LLVM vectorise loops that read the fields and write it."""
+    if not (isinstance(rows, nbtypes.IntegerLiteral) and isinstance(cols, nbtypes.IntegerLiteral)):
+        return None
+    n_rows, n_cols = rows.literal_value, cols.literal_value
+    aryty = nbtypes.Array(nbtypes.float64, 2, "C")
+
+    def codegen(context, builder, signature, args):
+        ptr = cgutils.alloca_once(builder, context.get_value_type(nbtypes.float64),
+                                  size=llvm_ir.Constant(llvm_ir.IntType(64), n_rows * n_cols))
+        ary = context.make_array(aryty)(context, builder)
+        size = context.get_abi_sizeof(context.get_value_type(nbtypes.float64))
+        intp = nbtypes.intp
+        context.populate_array(ary, data=ptr, shape=[context.get_constant(intp, n_rows),
+                                                     context.get_constant(intp, n_cols)],
+                               strides=[context.get_constant(intp, n_cols * size), context.get_constant(intp, size)],
+                               itemsize=context.get_constant(intp, size), meminfo=None)
+        return ary._getvalue()
+
+    return aryty(rows, cols), codegen
+
+
+def _corner(F, q, i0, i1, j0, j1, k0, k1, fx, fy, fz):
+    """Trilinear component ``q`` of the packed fields at one lane's cell."""
+    return trilinear(F[i0, j0, k0, q], F[i1, j0, k0, q], F[i0, j1, k0, q], F[i1, j1, k0, q],
+                     F[i0, j0, k1, q], F[i1, j0, k1, q], F[i0, j1, k1, q], F[i1, j1, k1, q], fx, fy, fz)
+
+
+def _lane_cell(buf, j, lo, inv_h, nx, ny, nz):
+    """Lower node and fractions of lane ``j``'s interpolation cell (:func:`flamespec.transport.interp.grid_cells`)."""
+    ix, fx = axis_cell(voxel_coordinate(buf[0, j], lo[0], inv_h[0]), nx)
+    iy, fy = axis_cell(voxel_coordinate(buf[1, j], lo[1], inv_h[1]), ny)
+    iz, fz = axis_cell(voxel_coordinate(buf[2, j], lo[2], inv_h[2]), nz)
+    return int(ix), int(iy), int(iz), fx, fy, fz
+
+
+def _lanes_first(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, q1, w1, keep_cell):
+    """Every lane: T, its (checked) table interval and the first absorber's kappa_c and j_c; the cell and the
+    interval are kept in the lane array when more absorbers follow (``keep_cell``).  ``q1`` is the first
+    absorber's field (1) and ``w1`` its weight's factor (1; both 0 for a medium without absorbers, whose
+    coefficients are 0)."""
+    nx, ny, nz, nF = F.shape
+    for j in range(BATCH):
+        i0, j0, k0, fx, fy, fz = _lane_cell(buf, j, lo, inv_h, nx, ny, nz)
+        i1 = upper_node(i0, nx)
+        j1 = upper_node(j0, ny)
+        k1 = upper_node(k0, nz)
+        it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv,
+                                            _corner(F, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz))
+        w = w1 * _corner(F, q1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+        buf[4, j] = mix(0.0, w, ktab[0, it, 0], ktab[0, it + 1, 0], ft)
+        buf[5, j] = mix(0.0, w, ktab[0, it, 1], ktab[0, it + 1, 1], ft)
+        buf[6, j] = mix(0.0, w, ktab[0, it, 2], ktab[0, it + 1, 2], ft)
+        buf[7, j] = mix(0.0, w, etab[0, it, 0], etab[0, it + 1, 0], ft)
+        buf[8, j] = mix(0.0, w, etab[0, it, 1], etab[0, it + 1, 1], ft)
+        buf[9, j] = mix(0.0, w, etab[0, it, 2], etab[0, it + 1, 2], ft)
+        buf[19, j] = ok * 1.0
+        if keep_cell:
+            buf[20, j] = i0
+            buf[21, j] = j0
+            buf[22, j] = k0
+            buf[23, j] = fx
+            buf[24, j] = fy
+            buf[25, j] = fz
+            buf[26, j] = it
+            buf[27, j] = ft
+
+
+def _lanes_absorber(buf, a, F, ktab, etab):
+    """Every lane: absorber ``a``'s term added to kappa_c and j_c (P&P eq. 4: coefficients add over absorbers;
+    a zero weight adds exactly 0, as the generic walk's skipped term)."""
+    nx, ny, nz, nF = F.shape
+    q = a + 1
+    for j in range(BATCH):
+        i0 = int(buf[20, j])
+        j0 = int(buf[21, j])
+        k0 = int(buf[22, j])
+        it = int(buf[26, j])
+        ft = buf[27, j]
+        w = _corner(F, q, i0, upper_node(i0, nx), j0, upper_node(j0, ny), k0, upper_node(k0, nz), buf[23, j],
+                    buf[24, j], buf[25, j])
+        buf[4, j] = mix(buf[4, j], w, ktab[a, it, 0], ktab[a, it + 1, 0], ft)
+        buf[5, j] = mix(buf[5, j], w, ktab[a, it, 1], ktab[a, it + 1, 1], ft)
+        buf[6, j] = mix(buf[6, j], w, ktab[a, it, 2], ktab[a, it + 1, 2], ft)
+        buf[7, j] = mix(buf[7, j], w, etab[a, it, 0], etab[a, it + 1, 0], ft)
+        buf[8, j] = mix(buf[8, j], w, etab[a, it, 1], etab[a, it + 1, 1], ft)
+        buf[9, j] = mix(buf[9, j], w, etab[a, it, 2], etab[a, it + 1, 2], ft)
+
+
+def _lane_exact(buf, j, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab):
+    """Lane ``j`` again with the table interval of :func:`flamespec.transport.interp.table_interval` (a lane
+    whose O(1) guess was not verified: a general temperature grid, or a guess off by more than one node)."""
+    nx, ny, nz, nF = F.shape
+    i0, j0, k0, fx, fy, fz = _lane_cell(buf, j, lo, inv_h, nx, ny, nz)
+    i1 = upper_node(i0, nx)
+    j1 = upper_node(j0, ny)
+    k1 = upper_node(k0, nz)
+    it, ft = table_interval(tg, tdi, tkind, torig, tinv, _corner(F, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz))
+    for c in range(3):
+        kc = 0.0
+        ec = 0.0
+        for a in range(nF - 1):
+            w = _corner(F, a + 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+            kc = mix(kc, w, ktab[a, it, c], ktab[a, it + 1, c], ft)
+            ec = mix(ec, w, etab[a, it, c], etab[a, it + 1, c], ft)
+        buf[4 + c, j] = kc
+        buf[7 + c, j] = ec
+    _lane_series(buf, j)
+
+
+def _lane_series(buf, j):
+    """Lane ``j``'s optical depths ``tau_c = kappa_c ds`` and the thin-segment parts of
+    :func:`flamespec.transport.rte.segment_update_thin` (phi series, ``1 - tau phi``)."""
+    s = buf[3, j]
+    for c in range(3):
+        tau = buf[4 + c, j] * s
+        buf[10 + c, j] = tau
+        buf[13 + c, j], buf[16 + c, j] = thin_series(tau)
+
+
+def _lanes_series(buf):
+    """Every lane's optical depths and series parts (:func:`_lane_series`, written out so the loop vectorises)."""
+    for j in range(BATCH):
+        s = buf[3, j]
+        t0 = buf[4, j] * s
+        t1 = buf[5, j] * s
+        t2 = buf[6, j] * s
+        buf[10, j] = t0
+        buf[11, j] = t1
+        buf[12, j] = t2
+        buf[13, j], buf[16, j] = thin_series(t0)
+        buf[14, j], buf[17, j] = thin_series(t1)
+        buf[15, j], buf[18, j] = thin_series(t2)
+
+
+def _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min):
+    """Lanes ``0 .. n-1`` composited front to back (P&P eq. 3); stops after the lane that leaves every channel's
+    transmittance below ``t_min`` (the generic walk's termination).  Returns the sums and whether the ray is open."""
+    for j in range(n):
+        s = buf[3, j]
+        p, e = thin_parts(buf[10, j], buf[13, j], buf[16, j])
+        L0, T0 = segment_accumulate(L0, T0, buf[7, j], s, p, e)
+        p, e = thin_parts(buf[11, j], buf[14, j], buf[17, j])
+        L1, T1 = segment_accumulate(L1, T1, buf[8, j], s, p, e)
+        p, e = thin_parts(buf[12, j], buf[15, j], buf[18, j])
+        L2, T2 = segment_accumulate(L2, T2, buf[9, j], s, p, e)
+        if (T0 >= t_min) + (T1 >= t_min) + (T2 >= t_min) == 0:
+            return L0, L1, L2, T0, T1, T2, False
+    return L0, L1, L2, T0, T1, T2, True
+
+
+def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap,
+                   jj):
+    """The rays ``order[rb ray_block : (rb + 1) ray_block]`` with the straight stepper and three channels, in
+    batches of ``BATCH`` samples (the signature of :func:`flamespec.transport.walk_numba`'s block walk; the
+    thread's scratch arrays ``cc, wa, kap, jj`` are not used)."""
+    n_rays = order.shape[0]
+    lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb = med
+    s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
+    t_min = op[5]
+    n_absorbers = F.shape[3] - 1
+    q1 = min(n_absorbers, 1)
+    w1 = q1 * 1.0
+    buf = stack_array(ROWS, BATCH)
+    for r in range(ROWS):
+        for j in range(BATCH):
+            buf[r, j] = 0.0
+    for q in range(rb * ray_block, min((rb + 1) * ray_block, n_rays)):
+        r = order[q]
+        L0 = 0.0
+        L1 = 0.0
+        L2 = 0.0
+        T0 = 1.0
+        T1 = 1.0
+        T2 = 1.0
+        st, active = _step_start(r, o, d, t0, t1, u, ds, lo, inv_h,
+                                 s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13)
+        while active:
+            st, found, mx, my, mz, seg, more = _step_next(st, r, o, d, ds, lo, inv_h,
+                                                          s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13)
+            if not found:
+                break
+            buf[0, 0] = mx
+            buf[1, 0] = my
+            buf[2, 0] = mz
+            buf[3, 0] = seg
+            st, n, more = _step_fill(st, ds, s9, more, buf, 1, BATCH)
+            _lanes_first(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, q1, w1, n_absorbers > 1)
+            for a in range(1, n_absorbers):
+                _lanes_absorber(buf, a, F, ktab, etab)
+            _lanes_series(buf)
+            for j in range(n):
+                if buf[19, j] == 0.0:
+                    _lane_exact(buf, j, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab)
+            L0, L1, L2, T0, T1, T2, is_open = _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min)
+            active = more and is_open
+        L = out_L[r]
+        Tc = out_T[r]
+        L[0] = add_background(L0, T0, bg[0])
+        L[1] = add_background(L1, T1, bg[1])
+        L[2] = add_background(L2, T2, bg[2])
+        Tc[0] = T0
+        Tc[1] = T1
+        Tc[2] = T2
+        _step_finish(st, r, out_x)

@@ -1,0 +1,123 @@
+"""The batched three-channel walk (flamespec.transport.walk_batch) against the numpy reference and the formulas
+it is built from: same segments, same table interval, same thin/thick choice of P&P eq. 3, same stopping sample."""
+
+import numpy as np
+import pytest
+
+from flamespec.transport import interp, rte
+from flamespec.transport.grid import GridSpec
+from flamespec.transport.march_numpy import march_numpy
+from flamespec.transport.medium import Medium, MediumTables
+
+nbm = pytest.importorskip("flamespec.transport.march_numba")
+from flamespec.transport.kernels import default_factory  # noqa: E402
+
+
+def _medium(seed, n_absorbers, grid_kind, shape=(9, 8, 7), nT=17, kappa_scale=30.0, empty=2):
+    rng = np.random.default_rng(seed)
+    if grid_kind == "uniform_T":
+        Tg = np.linspace(300.0, 3000.0, nT)
+    elif grid_kind == "uniform_inv_T":
+        Tg = 1.0 / np.linspace(1.0 / 300.0, 1.0 / 3000.0, nT)
+    else:
+        Tg = np.sort(np.r_[300.0, rng.uniform(300.0, 3000.0, nT - 2), 3000.0])
+    kap = rng.uniform(0.0, kappa_scale, (n_absorbers, nT, 3))
+    em = rng.uniform(0.0, 5.0, (n_absorbers, nT, 3))
+    tab = MediumTables(Tg, kap, em, [f"a{i}" for i in range(n_absorbers)], "xyz")
+    grid = GridSpec((-1.0, -1.0, -1.0), (1.0, 1.5, 1.0), shape)
+    W = rng.uniform(0.0, 1.5, (n_absorbers, *shape))
+    W[:, :, :, :empty] = 0.0   # empty space for the skipping
+    return Medium(grid, rng.uniform(Tg[0], Tg[-1], shape), W, tab)
+
+
+def _rays(seed, n=3000):
+    rng = np.random.default_rng(seed)
+    o = rng.uniform(-3.0, 3.0, (n, 3))
+    d = rng.uniform(-0.5, 0.5, (n, 3)) - o
+    d[: n // 10, rng.integers(0, 3)] = 0.0   # some rays parallel to a face
+    return o, d / np.linalg.norm(d, axis=1, keepdims=True), rng.random(n)
+
+
+@pytest.mark.parametrize("n_absorbers", [0, 1, 2, 3])
+@pytest.mark.parametrize("grid_kind", ["uniform_T", "uniform_inv_T", "general"])
+def test_batched_xyz_walk_agrees_with_numpy(n_absorbers, grid_kind):
+    """Without termination the two back ends march the same segments with the same coefficients (general grids
+    take the exact table search for every lane the O(1) guess misses)."""
+    med = _medium(3 + n_absorbers, n_absorbers, grid_kind)
+    o, d, u = _rays(7)
+    ref, Tref = march_numpy(med, o, d, offsets=u, return_transmittance=True)
+    fast, Tfast = nbm.march_numba(med, o, d, offsets=u, t_min_transmittance=0.0, return_transmittance=True)
+    scale = max(np.abs(ref).max(), 1e-300)
+    assert np.abs(fast - ref).max() <= 1e-13 * scale
+    assert np.abs(Tfast - Tref).max() <= 1e-13
+
+
+@pytest.mark.parametrize("t_min", [1e-2, 1e-4])
+def test_batched_walk_stops_at_the_reference_sample(t_min):
+    """With termination the numba walk stops at the very sample the numpy reference stops at (its transmittance
+    and radiance agree to rounding), although it has already computed the rest of that batch."""
+    med = _medium(11, 2, "uniform_inv_T", kappa_scale=300.0)
+    o, d, u = _rays(12)
+    ref, Tref = march_numpy(med, o, d, offsets=u, t_min_transmittance=t_min, return_transmittance=True)
+    fast, Tfast = nbm.march_numba(med, o, d, offsets=u, t_min_transmittance=t_min, skip_empty=False,
+                                  return_transmittance=True)
+    stopped = Tref.max(axis=1) < t_min
+    assert stopped.sum() > 100   # the test covers stopping rays
+    assert np.abs(fast - ref).max() <= 1e-13 * np.abs(ref).max()
+    assert np.abs(Tfast - Tref).max() <= 1e-13
+
+
+def test_batched_walk_with_skipping_within_its_bound():
+    """Empty-space skipping with thresholds > 0 in the batched walk stays within the stated bound
+    (flamespec.transport.march_numba.skip_error_bound + termination_error_bound); exactly-empty skipping (the
+    default thresholds 0) changes nothing."""
+    med = _medium(5, 1, "uniform_T", shape=(9, 8, 14), empty=7).with_majorant(2)
+    o, d, u = _rays(5)
+    ref = march_numpy(med, o, d, offsets=u)
+    exact = nbm.march_numba(med, o, d, offsets=u, t_min_transmittance=0.0)
+    assert np.abs(exact - ref).max() <= 1e-13 * np.abs(ref).max()
+    keps, jeps = 2.0, 1.0
+    fast, skipped = nbm.march_numba(med, o, d, offsets=u, skip_kappa_eps=keps, skip_emission_eps=jeps,
+                                    return_skipped=True)
+    assert skipped.max() > 0.0
+    bound = nbm.skip_error_bound(med, skipped, keps, jeps) + nbm.termination_error_bound(med, nbm.DEFAULT_T_MIN)
+    assert np.all(np.abs(fast - ref) <= bound * (1 + 1e-9) + 1e-13 * np.abs(ref).max())
+
+
+def test_thin_parts_are_the_choice_of_segment_update_thin():
+    """thin_series / thin_parts, composited, give segment_update_thin exactly, below and above TAU_SERIES."""
+    thin = default_factory().jit(rte.segment_update_thin)
+    series = default_factory().jit(rte.thin_series)
+    parts = default_factory().jit(rte.thin_parts)
+    acc = default_factory().jit(rte.segment_accumulate)
+    for kappa in np.r_[0.0, np.geomspace(1e-6, 50.0, 400)]:
+        ds = 0.013
+        tau = kappa * ds
+        p, e = parts(tau, *series(tau))
+        L, T = acc(0.3, 0.7, 2.5, ds, p, e)
+        Lr, Tr = thin(0.3, 0.7, kappa, 2.5, ds)
+        assert abs(L - Lr) <= 2e-16 * abs(Lr) and abs(T - Tr) <= 2e-16 * abs(Tr)
+        assert abs(e - np.exp(-tau)) <= 4e-16 * np.exp(-tau)
+
+
+@pytest.mark.parametrize("grid_kind", ["uniform_T", "uniform_inv_T", "general"])
+def test_checked_table_interval_is_verified_or_flagged(grid_kind):
+    """table_interval_checked returns table_interval's interval whenever it says so, and on uniform grids it
+    always says so (the guess is off by at most one node)."""
+    rng = np.random.default_rng(1)
+    Tg = _medium(0, 1, grid_kind, nT=64).tables.temperature
+    kind, origin, inv_step = interp.table_grid_map(Tg)
+    inv_dt = interp.table_inverse_spacing(Tg)
+    checked = default_factory().jit(interp.table_interval_checked)
+    exact = default_factory().jit(interp.table_interval)
+    Ts = np.r_[Tg, np.nextafter(Tg, 0.0)[1:], np.nextafter(Tg, np.inf)[:-1], rng.uniform(Tg[0], Tg[-1], 5000)]
+    n_ok = 0
+    for T in Ts:
+        i, f, ok = checked(Tg, inv_dt, kind, origin, inv_step, T)
+        i_ref, f_ref = exact(Tg, inv_dt, kind, origin, inv_step, T)
+        assert 0 <= i <= Tg.size - 2
+        if ok:
+            n_ok += 1
+            assert i == i_ref and f == f_ref
+    if grid_kind != "general":
+        assert n_ok == Ts.size
