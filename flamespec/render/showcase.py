@@ -200,8 +200,11 @@ def brick_wall_behind_flame(resolution: int = 48, width: int = 200, height: int 
     floor = Mesh(floor.vertices, floor.faces[:, ::-1], 0.3, floor.uv, None, None, None, "table")
     cam = PinholeCamera(position=(0.0, -0.28, 0.05), look_at=(0.0, 0.0, 0.045), up=(0, 0, 1), fov_y_deg=30.0,
                         width=width, height=height)
+    # bright patches (the table under the candle) sampled at the first bounce, 1 light sample at bounce points:
+    # 640x480, 60 s: 10.8 % -> 5.8 %, CPU s for 2 % 1870 -> 730 (results/showcase.md run 6)
     return ShowcaseScene("brick_wall_behind_flame", vol, cam, (wall, floor), spp=spp,
-                         refraction_exaggerate=exaggerate, light_samples=4, bounces=1,
+                         refraction_exaggerate=exaggerate, light_samples=4, bounces=1, patches=1,
+                         indirect_light_samples=1,
                          description="a brick wall behind a candle flame seen through the hot plume (refraction "
                                      f"x{exaggerate:g}; Pegoraro & Parker 2006, Fig. 2)")
 
@@ -217,8 +220,10 @@ def pool_fire_floor(resolution: int = 48, width: int = 200, height: int = 150, s
                         width=width, height=height)
     # guide off: at 640x480 (2 x 5 passes) it measured worse (41 % vs 31 % in 180 s), though better at 160x120 and
     # 320x240 (noise per pass 1.0 -> 0.7); bench_showcase, results/showcase.md run 4
+    # bright patches (the floor around the fire) sampled at the first bounce, 1 light sample at bounce points:
+    # 640x480, 60 s: 38 % -> 18 %, per-pass noise 1.21 -> 0.47, CPU s for 2 % 35000 -> 7100 (run 6)
     return ShowcaseScene("pool_fire_floor", vol, cam, (floor, back), spp=spp, refraction_exaggerate=None,
-                         light_samples=4, bounces=1, guide=False,
+                         light_samples=4, bounces=1, guide=False, patches=1, indirect_light_samples=1,
                          description="a 0.3 m n-heptane pool fire lighting a floor and a wall, the only light "
                                      "(Pegoraro & Parker 2006, Fig. 1 middle)")
 
@@ -234,8 +239,10 @@ def pool_fire_room(resolution: int = 48, width: int = 200, height: int = 150, sp
                       a=(0.55, 0.52, 0.48), b=(0.2, 0.2, 0.2)), name="floor")
     cam = PinholeCamera(position=(0.4, -2.3, 1.5), look_at=(0.0, 0.0, 0.8), up=(0, 0, 1), fov_y_deg=60.0,
                         width=width, height=height)
+    # bright patches sampled at the first two bounce origins, 1 light sample at bounce points: 640x480, 60 s:
+    # per-pass noise 0.87 -> 0.37, CPU s for 2 % 27900 -> 10100 (run 6, 2-4 passes only)
     return ShowcaseScene("pool_fire_room", vol, cam, (room, floor), spp=spp, refraction_exaggerate=None,
-                         light_samples=4, bounces=2, guide=False,
+                         light_samples=4, bounces=2, guide=False, patches=2, indirect_light_samples=1,
                          description="a 0.3 m n-heptane pool fire lighting a closed room, the only light, two "
                                      "bounces (after Pegoraro & Parker 2006, Fig. 1 left)")
 
