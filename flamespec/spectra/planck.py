@@ -74,8 +74,10 @@ _CHUNK = 1 << 18
 def _gl_average(x_mid, h, log_pref, t, w):
     """sum_i w_i pref f(x_mid + h t_i), f(x) = x^3/(e^x - 1), pref = exp(log_pref): the bin average / 1."""
     xs = x_mid[:, None] + h[:, None] * t[None, :]
-    out = np.empty(x_mid.shape)
     direct = x_mid + h < _X_LOG
+    if np.all(direct):              # the common case: no gather and scatter of the selection (same numbers)
+        return np.exp(log_pref) * ((xs * xs * xs / np.expm1(xs)) @ w)
+    out = np.empty(x_mid.shape)
     if np.any(direct):
         xd = xs[direct]
         out[direct] = np.exp(log_pref[direct]) * ((xd * xd * xd / np.expm1(xd)) @ w)
@@ -208,8 +210,10 @@ def _band_average_flat(lo_b, hi_b, T_b, nx_b, n2_b) -> np.ndarray:
     """planck_radiance_band on flat, broadcast arrays (one chunk)."""
     out = np.zeros(lo_b.shape)
     hot = T_b > 0
-    if np.any(hot):
-        lo_h, hi_h, T_h, nx_h, n2_h = lo_b[hot], hi_b[hot], T_b[hot], nx_b[hot], n2_b[hot]
+    every = bool(np.all(hot))       # the common case: the chunk itself, no gather (same numbers)
+    if every or np.any(hot):
+        lo_h, hi_h, T_h, nx_h, n2_h = ((lo_b, hi_b, T_b, nx_b, n2_b) if every else
+                                       (lo_b[hot], hi_b[hot], T_b[hot], nx_b[hot], n2_b[hot]))
         a = C.c2 / (nx_h * T_h)  # x = a / lambda  [m]
         dx = a * ((hi_h - lo_h) / (lo_h * hi_h))
         x_mid = a * ((lo_h + hi_h) / (2.0 * lo_h * hi_h))
@@ -235,6 +239,8 @@ def _band_average_flat(lo_b, hi_b, T_b, nx_b, n2_b) -> np.ndarray:
             with np.errstate(under="ignore"):
                 res[wide] = np.exp(np.log(C.c1L * n2_h[wide]) + 4.0 * np.log(Tw / C.c2) + log_int
                                    - np.log(hi_h[wide] - lo_h[wide]))
+        if every:
+            return res
         out[hot] = res
     return out
 
