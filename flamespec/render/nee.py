@@ -27,14 +27,19 @@ Veach, E., Guibas, L. J. (1995), Optimally combining sampling techniques for Mon
 
 from __future__ import annotations
 
+import copy
+from dataclasses import dataclass
+
 import numpy as np
 
 from flamespec.render.nee_pdf import direction_pdf, ray_box_span
+from flamespec.transport.grid import GridSpec
 from flamespec.transport.medium import coefficients_at
 from flamespec.transport.phase import orthonormal_basis
 from flamespec.transport.scatter import march_interval
 
-__all__ = ["cosine_directions", "surface_radiance_mis", "light_density", "active_box", "T_MIN", "ACTIVE_RELATIVE"]
+__all__ = ["cosine_directions", "surface_radiance_mis", "light_density", "active_box", "MisLight", "mis_light",
+           "T_MIN", "ACTIVE_RELATIVE", "LIGHT_RELATIVE"]
 
 #: Secondary rays are marched only through the box of voxels whose absorption or emission exceeds this fraction of
 #: the medium's largest (plus one voxel): outside it a ray's radiance changes by at most ACTIVE_RELATIVE x (j_max +
@@ -77,6 +82,41 @@ def light_density(sampler) -> np.ndarray:
     return (sampler.prob / (sampler.cdf[-1] * sampler.voxel_volume)).reshape(sampler.shape)
 
 
+#: The light strategy of the MIS estimator draws only voxels whose density exceeds this fraction of the largest
+#: (pool fire: 99.9997 % of the density in a 9 x 9 x 25 box of its 33 x 33 x 48 voxels): the direction pdf's voxel
+#: walk then spans that box alone.  Unbiased: the cosine BSDF strategy covers every direction (the balance
+#: heuristic's weights still sum to 1 wherever the integrand is positive).
+LIGHT_RELATIVE = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class MisLight:
+    """The MIS light strategy: ``sampler`` (an emission sampler restricted to its bright voxels), the box ``grid`` of
+    those voxels and the density ``q`` [m^-3] on it (:func:`~flamespec.render.nee_pdf.direction_pdf`)."""
+
+    sampler: object
+    grid: GridSpec
+    density: np.ndarray
+
+
+def mis_light(sampler, relative: float = LIGHT_RELATIVE) -> MisLight:
+    """The MIS light strategy of an :class:`~flamespec.render.pathtrace.EmissionSampler`: voxels below ``relative``
+    of the largest probability dropped, the rest renormalised, on the box of the voxels kept."""
+    keep = sampler.prob > relative * sampler.prob.max(initial=0.0)
+    if not keep.any():
+        return MisLight(sampler, sampler.grid, light_density(sampler))
+    s = copy.copy(sampler)
+    s.prob = np.where(keep, sampler.prob, 0.0) / sampler.prob[keep].sum()
+    s.cdf = np.cumsum(s.prob)
+    idx = np.argwhere(keep.reshape(sampler.shape))
+    i0, i1 = idx.min(axis=0), idx.max(axis=0) + 1
+    g = sampler.grid
+    lo, h = np.asarray(g.bounds_min, dtype=float), np.asarray(g.spacing, dtype=float)
+    sub = GridSpec(lo + i0 * h, lo + i1 * h, tuple(int(k) for k in i1 - i0))
+    q = light_density(s)[i0[0]:i1[0], i0[1]:i1[1], i0[2]:i1[2]]
+    return MisLight(s, sub, np.ascontiguousarray(q))
+
+
 def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, record=None, qmc=None) -> np.ndarray:
     """Outgoing radiance (N, nC) of Lambertian points: direct light by light + BSDF MIS, indirect by the BSDF ray.
 
@@ -115,7 +155,8 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     # the n_L voxel picks of a point are stratified in [0, 1): one per 1/n_L of the emission
     r = rng.random((nL, m)) if U is None else U[:, :nL].T
     u = ((np.arange(nL)[:, None] + r) / nL).ravel()
-    y, _ = tracer.sampler.sample(nL * m, rng, u=u)
+    light = tracer.mis_light
+    y, _ = light.sampler.sample(nL * m, rng, u=u)
     P = np.concatenate([np.tile(p, (nL, 1)), p])
     N = np.concatenate([np.tile(nrm, (nL, 1)), nrm])
     v = y - P[:nL * m]
@@ -135,7 +176,7 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
         pB = np.maximum(cos, 0.0) / np.pi
     else:
         pB = guide.mixture_pdf(cells[owner], N, D)
-    pL = direction_pdf(P, D, tracer.medium.grid, tracer.light_density, backend=tracer.backend)
+    pL = direction_pdf(P, D, light.grid, light.density, backend=tracer.backend)
     go = np.flatnonzero(cos > 0)
     o2 = P[go] + tracer.eps * N[go]
     t_end = np.full(go.size, np.inf)

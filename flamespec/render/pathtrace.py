@@ -50,7 +50,7 @@ import numpy as np
 from flamespec.backend import DEFAULT_BACKEND, check_backend
 from flamespec.errors import ValidationError
 from flamespec.render.geometry import Scene
-from flamespec.render.nee import active_box, light_density, surface_radiance_mis
+from flamespec.render.nee import active_box, light_density, mis_light, surface_radiance_mis
 from flamespec.render.qmc import PassSequence
 from flamespec.transport.march import march
 from flamespec.transport.march_numpy import resolve_background, step_length
@@ -316,6 +316,14 @@ class PathTracer:
         if getattr(self, "_q", None) is None:
             object.__setattr__(self, "_q", light_density(self.sampler))
         return self._q
+
+    @property
+    def mis_light(self):
+        """The light strategy of :mod:`~flamespec.render.nee` (the sampler on its bright voxels, :class:`~flamespec.
+        render.nee.MisLight`)."""
+        if getattr(self, "_mis", None) is None:
+            object.__setattr__(self, "_mis", mis_light(self.sampler))
+        return self._mis
 
     @property
     def active_box(self):

@@ -112,3 +112,37 @@ def test_quasi_random_mis_agrees_with_point_estimator():
     m, e = per_seed.mean(axis=0), per_seed.std(axis=0, ddof=1) / np.sqrt(per_seed.shape[0])
     m0, e0 = Lp.mean(axis=0), Lp.std(axis=0, ddof=1) / np.sqrt(Lp.shape[0])
     assert np.all(np.abs(m - m0) <= 4 * np.hypot(e, e0)), m / m0
+
+
+def test_mis_light_on_its_bright_box_is_exact_and_unbiased():
+    """The MIS light strategy restricted to its bright voxels: its pdf on the sub-box equals the full grid's pdf of the
+    restricted density, and with the cold voxels dropped (relative 0.5) the estimate keeps the point estimator's mean
+    within 4 sigma (the BSDF strategy covers what the light strategy no longer samples)."""
+    from flamespec.render.nee import light_density, mis_light
+
+    med = emitter_cube(30.0)
+    floor = quad_mesh([-3, -3, -S / 2 - 0.02], [6, 0, 0], [0, 6, 0], albedo=0.5)
+    scene = Scene([floor], 3)
+    pt = PathTracer(med, scene, light_samples=16, bounces=0)
+    light = mis_light(pt.sampler, relative=0.5)
+    assert light.density.shape == (3, 3, 4) and np.all(light.density > 0)       # the hot corner T[3:, 3:, 2:]
+    rng = np.random.default_rng(7)
+    o = rng.uniform(-0.3, 0.3, (2000, 3))
+    d = rng.uniform(-0.02, S / 2, (2000, 3)) - o                  # toward the hot corner and around it
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    full = direction_pdf(o, d, med.grid, light_density(light.sampler))
+    np.testing.assert_allclose(direction_pdf(o, d, light.grid, light.density), full, rtol=1e-9, atol=1e-12)
+    assert np.count_nonzero(full) > 100
+    object.__setattr__(pt, "_mis", light)
+    # near the cube, where the BSDF rays see the dropped (cold) voxels often enough to measure their light
+    x = np.array([0.0, 0.03, 0.06, 0.1])
+    pts = np.column_stack([x, np.zeros(4), np.full(4, -S / 2 - 0.02)])
+    nrm = np.tile([0.0, 0.0, 1.0], (4, 1))
+    alb = np.full((4, 3), 0.5)
+    point = PathTracer(med, scene, light_samples=256, bounces=0, estimator="point")
+    stats = []
+    for tracer in (pt, point):
+        L = np.stack([tracer.surface_radiance(pts, nrm, alb, np.random.default_rng([k, 17])) for k in range(32)])
+        stats.append((L.mean(axis=0), L.std(axis=0, ddof=1) / np.sqrt(L.shape[0])))
+    (m, e), (m0, e0) = stats
+    assert np.all(np.abs(m - m0) <= 4 * np.hypot(e, e0)), m / m0
