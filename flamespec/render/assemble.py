@@ -43,14 +43,14 @@ def build_medium(volume, mode: str = "spectral", options: SpectralOptions = Spec
                                       electron_density_background=options.electron_density_background,
                                       stack_rows=1)
     T = volume.temperature
-    T_lo = float(T.min())
+    T_lo, T_hi = volume.temperature_range
     if T_lo <= 0:
         raise ValidationError("the volume has cells at T <= 0 K; the renderer's tables need T > 0 K everywhere "
                               "(set empty cold cells to ambient temperature)")
     extent = np.asarray(volume.bounds_max) - np.asarray(volume.bounds_min)
     pressure = volume.uniform_pressure
     pressure = float(np.mean(volume.pressure)) if pressure is None else pressure
-    spectra = scene_spectra(fields, T_lo, float(T.max()), pressure, float(np.linalg.norm(extent)), options)
+    spectra = scene_spectra(fields, T_lo, T_hi, pressure, float(np.linalg.norm(extent)), options)
     skipped = {**skipped, **spectra.skipped}
     spectra = SceneSpectra(spectra.grid, spectra.temperature, spectra.names, spectra.kappa, spectra.emission,
                            spectra.cmf, skipped, spectra.report, spectra.seconds)

@@ -99,12 +99,13 @@ def _check_bound(name: str, a: np.ndarray, bad: np.ndarray, what: str) -> None:
         raise ValidationError(f"Volume field {name!r}: value {a[idx].item()!r} at index {idx}; expected {what}")
 
 
-def _check_range(name: str, a: np.ndarray, lo: float, hi: float | None, lo_open: bool, what: str) -> None:
+def _check_range(name: str, a: np.ndarray, lo: float, hi: float | None, lo_open: bool, what: str) -> tuple:
     """Finite and within ``[lo, hi]`` (``(lo, hi]`` when ``lo_open``; no upper bound when ``hi`` is None).
 
     One pass for the common case: the field's min and max (NaN propagates through both) decide; only a field
     that fails is searched again for its first bad index, with :func:`_check_finite` then :func:`_check_bound`
     (the same messages as checking each voxel).  A zero-stride broadcast of a scalar is checked on that scalar.
+    Returns ``(min, max)`` of the (valid) field.
     """
     v = a
     if a.ndim and all(st == 0 for st in a.strides):
@@ -113,7 +114,7 @@ def _check_range(name: str, a: np.ndarray, lo: float, hi: float | None, lo_open:
     ok = np.isfinite(amin) and np.isfinite(amax) and (amin > lo if lo_open else amin >= lo) and \
         (hi is None or amax <= hi)
     if ok:
-        return
+        return amin, amax
     _check_finite(name, a)
     low = ~(a > lo) if lo_open else a < lo
     _check_bound(name, a, low if hi is None else low | (a > hi), what)
@@ -165,7 +166,7 @@ class Volume:
         if T.ndim != 3 or min(T.shape) < 1:
             raise ValidationError(f"Volume field 'temperature': expected a non-empty 3-D array, got shape {T.shape}")
         shape = T.shape
-        _check_range("temperature", T, 0.0, None, False, ">= 0 K")
+        ranges = {"temperature": _check_range("temperature", T, 0.0, None, False, ">= 0 K")}
 
         p = np.asarray(self.pressure, dtype=np.float64) if np.ndim(self.pressure) == 0 else None
         if p is not None:
@@ -187,7 +188,7 @@ class Volume:
                 a = np.broadcast_to(np.asarray(val, dtype=np.float64), shape)   # read-only view
             else:
                 a = _as_field(fname, val, shape)
-            _check_range(fname, a, 0.0, None, False, ">= 0 m^-3")
+            ranges[key] = _check_range(fname, a, 0.0, None, False, ">= 0 m^-3")
             nd[key] = a
 
         fv = self.soot_volume_fraction
@@ -211,6 +212,7 @@ class Volume:
         set_(self, "number_density", MappingProxyType(nd))
         set_(self, "soot_volume_fraction", fv)
         set_(self, "metadata", MappingProxyType(meta))
+        set_(self, "_ranges", ranges)       # (min, max) of T and of each density, from the checks above
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -231,7 +233,7 @@ class Volume:
     @property
     def species(self) -> tuple[str, ...]:
         """Names of the species with a nonzero number density somewhere."""
-        return tuple(k for k, v in self.number_density.items() if _nonzero(v))
+        return tuple(k for k, v in self.number_density.items() if self._range(k, v)[1] > 0.0)
 
     @property
     def uniform_pressure(self) -> float | None:
@@ -287,14 +289,25 @@ class Volume:
         """This volume without the species whose number density is zero everywhere (itself when there are none).
 
         The fields kept are this volume's own, already validated: they are not checked or copied again."""
-        keep = {k: v for k, v in self.number_density.items() if _nonzero(v)}
+        keep = {k: v for k, v in self.number_density.items() if self._range(k, v)[1] > 0.0}
         if len(keep) == len(self.number_density):
             return self
         new = object.__new__(Volume)
-        for name in ("bounds_min", "bounds_max", "temperature", "pressure", "soot_volume_fraction", "metadata"):
+        for name in ("bounds_min", "bounds_max", "temperature", "pressure", "soot_volume_fraction", "metadata",
+                     "_ranges"):
             object.__setattr__(new, name, getattr(self, name))
         object.__setattr__(new, "number_density", MappingProxyType(keep))
         return new
+
+    def _range(self, key: str, a: np.ndarray) -> tuple:
+        """(min, max) of the temperature (``key`` "temperature") or of a density, as found by the checks."""
+        r = getattr(self, "_ranges", {}).get(key)
+        return r if r is not None else (float(a.min()), float(a.max()))
+
+    @property
+    def temperature_range(self) -> tuple[float, float]:
+        """``(T.min(), T.max())`` [K] of the temperature field (found once, by the volume's checks)."""
+        return self._range("temperature", self.temperature)
 
     def _replace(self, **changes) -> "Volume":
         kw = dict(bounds_min=self.bounds_min, bounds_max=self.bounds_max, temperature=self.temperature,
@@ -351,11 +364,6 @@ class Volume:
             return cls(**fields)
         except ValidationError as exc:
             raise ValidationError(f"{source}: {exc}") from exc
-
-
-def _nonzero(v: np.ndarray) -> bool:
-    """Some value of a validated (finite, >= 0) density field is > 0: its maximum (no boolean temporary)."""
-    return bool(v.reshape(-1)[:1].max() > 0.0) if all(st == 0 for st in v.strides) else bool(v.max() > 0.0)
 
 
 def near_cubic_grid(resolution: int, lo, hi):
