@@ -97,3 +97,13 @@ def test_ion_stages_are_written_into_the_weight_stack(metals):
     fields, _ = absorber_fields(seeded.temperature, seeded.number_density, seeded.soot_volume_fraction)
     np.testing.assert_array_equal(med.weights, np.stack([fields[n] for n in spectra.names]))
     assert not med.weights.flags.writeable and med.weights.base is not None
+
+
+def test_checked_ranges_are_the_fields_extremes():
+    v = pool_fire(24)
+    nd = {**v.number_density, "Na": np.zeros(v.shape), "K": 1e15}
+    w = Volume(v.bounds_min, v.bounds_max, v.temperature, v.pressure, nd, v.soot_volume_fraction)
+    assert w.temperature_range == (float(v.temperature.min()), float(v.temperature.max()))
+    assert w.species == ("H2O", "CO2", "K")
+    d = w.drop_empty()
+    assert tuple(d.number_density) == ("H2O", "CO2", "K") and d.temperature_range == w.temperature_range
