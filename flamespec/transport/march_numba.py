@@ -70,7 +70,7 @@ from flamespec.transport.march_numpy import prepare_march, resolve_background
 from flamespec.transport.medium import Medium, source_function_bound
 from flamespec.transport.options import DEFAULT_STEP_FRACTION
 from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, interleave_blocks, locality_order
-from flamespec.transport.walk_numba import VECTOR_MIN_CHANNELS, walk_kernel
+from flamespec.transport.walk_numba import MAX_LANE_ABSORBERS, VECTOR_MIN_CHANNELS, walk_kernel
 
 __all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_bound", "termination_error_bound",
            "use_parallel", "run_walk", "chunk_rays", "kernels_ready", "medium_arguments", "operation_arguments", "COARSEN", "VECTOR_MIN_CHANNELS"]
@@ -136,7 +136,10 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     out_T = np.empty((n, nC))
     out_x = np.zeros((n, n_extra))
     if n:
-        kern = walk_kernel(stepper, "xyz" if xyz else "channels", parallel, kernels)
+        # samples in vectorised batches (walk_batch): straight rays, any XYZ walk, and channel walks without
+        # extra extinction and with at most MAX_LANE_ABSORBERS absorbers
+        batched = xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS)
+        kern = walk_kernel(stepper, "xyz" if xyz else "channels", parallel, kernels, batched=batched)
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
         size = chunk_rays(nC) if chunk is None else max(1, int(chunk))

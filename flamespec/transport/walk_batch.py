@@ -33,11 +33,13 @@ from numba import types as nbtypes
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from flamespec.transport.fastexp import FASTMATH
 from flamespec.transport.interp import (axis_cell, mix, table_interval, table_interval_checked, trilinear,
                                        upper_node, voxel_coordinate)
+from flamespec.transport.kernels import Spec
 from flamespec.transport.rte import add_background, segment_accumulate, thin_parts, thin_series
 
-__all__ = ["BATCH", "walk_xyz_block", "stack_array"]
+__all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "stack_array"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -264,3 +266,113 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
         Tc[1] = T1
         Tc[2] = T2
         _step_finish(st, r, out_x)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# many channels: the per-sample part in lanes, the channel loops of walk_numba per lane
+# ----------------------------------------------------------------------------------------------------------
+#: Absorbers the many-channel lanes hold (rows 28...); a medium with more takes the generic walk.
+MAX_LANE_ABSORBERS = 8
+#: Rows of the many-channel lane array: 0-3 as above, 4 T, 19-27 as above, 28... the absorber weights.
+CHANNEL_ROWS = 28 + MAX_LANE_ABSORBERS
+
+_op_start = _op_finish = _op_update = _op_lanes = _unbound
+
+
+def _lanes_cell(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv):
+    """Every lane: cell, T, its (checked) table interval and the first absorber's weight, into the lane array."""
+    nx, ny, nz, nF = F.shape
+    for j in range(BATCH):
+        i0, j0, k0, fx, fy, fz = _lane_cell(buf, j, lo, inv_h, nx, ny, nz)
+        i1 = upper_node(i0, nx)
+        j1 = upper_node(j0, ny)
+        k1 = upper_node(k0, nz)
+        T = _corner(F, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+        it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv, T)
+        buf[4, j] = T
+        buf[19, j] = ok * 1.0
+        buf[20, j] = i0
+        buf[21, j] = j0
+        buf[22, j] = k0
+        buf[23, j] = fx
+        buf[24, j] = fy
+        buf[25, j] = fz
+        buf[26, j] = it
+        buf[27, j] = ft
+        buf[28, j] = _corner(F, 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+
+
+def _lanes_weight(buf, a, F):
+    """Every lane: absorber ``a``'s weight (trilinear at the lane's cell), into row ``28 + a``."""
+    nx, ny, nz, nF = F.shape
+    for j in range(BATCH):
+        i0 = int(buf[20, j])
+        j0 = int(buf[21, j])
+        k0 = int(buf[22, j])
+        buf[28 + a, j] = _corner(F, a + 1, i0, upper_node(i0, nx), j0, upper_node(j0, ny), k0, upper_node(k0, nz),
+                                 buf[23, j], buf[24, j], buf[25, j])
+
+
+def _channel_lanes(buf, n, n_absorbers, ktab, etab, kb, wa, kap, jj, L, Tc, t_min, sig, emission, tg, tdi, tkind,
+                   torig, tinv):
+    """Lanes ``0 .. n-1`` through the channel loops of the generic walk in order (P&P eqs. 3-4; a lane whose
+    table interval was not verified takes :func:`flamespec.transport.interp.table_interval`); stops after the
+    lane that leaves every channel's transmittance below ``t_min``.  Returns whether the ray is still open."""
+    for j in range(n):
+        for a in range(n_absorbers):
+            wa[a] = buf[28 + a, j]
+        it = int(buf[26, j])
+        ft = buf[27, j]
+        if buf[19, j] == 0.0:
+            it, ft = table_interval(tg, tdi, tkind, torig, tinv, buf[4, j])
+        if _op_update(ktab, etab, kb, wa, it, ft, buf[3, j], kap, jj, L, Tc, t_min, sig, 0.0, emission) == 0:
+            return False
+    return True
+
+
+def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa,
+                        kap, jj):
+    """The rays ``order[rb ray_block : (rb + 1) ray_block]`` with the straight stepper and any number of channels
+    (at most ``MAX_LANE_ABSORBERS`` absorbers, no extra extinction), in batches of ``BATCH`` samples: cell, T,
+    table interval and weights in vectorised lane loops, then the generic walk's channel loops lane by lane
+    (one call per batch).  The signature of the generic block walk; ``cc`` is not used."""
+    n_rays = order.shape[0]
+    lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb = med
+    s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
+    sig, W, has_sig, has_w, emission, t_min = op
+    n_absorbers = F.shape[3] - 1
+    buf = stack_array(CHANNEL_ROWS, BATCH)
+    for r in range(CHANNEL_ROWS):
+        for j in range(BATCH):
+            buf[r, j] = 0.0
+    for q in range(rb * ray_block, min((rb + 1) * ray_block, n_rays)):
+        r = order[q]
+        L = out_L[r]
+        Tc = out_T[r]
+        acc = _op_start(L, Tc)
+        st, active = _step_start(r, o, d, t0, t1, u, ds, lo, inv_h,
+                                 s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13)
+        while active:
+            st, found, mx, my, mz, seg, more = _step_next(st, r, o, d, ds, lo, inv_h,
+                                                          s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13)
+            if not found:
+                break
+            buf[0, 0] = mx
+            buf[1, 0] = my
+            buf[2, 0] = mz
+            buf[3, 0] = seg
+            st, n, more = _step_fill(st, ds, s9, more, buf, 1, BATCH)
+            if n_absorbers > 0:
+                _lanes_cell(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv)
+                for a in range(1, n_absorbers):
+                    _lanes_weight(buf, a, F)
+            is_open = _op_lanes(buf, n, n_absorbers, ktab, etab, kb, wa, kap, jj, L, Tc, t_min, sig, emission, tg,
+                                tdi, tkind, torig, tinv)
+            active = more and is_open
+        _op_finish(acc, L, Tc, bg)
+        _step_finish(st, r, out_x)
+
+
+#: The lanes' channel loops, compiled with the fastmath flags of the generic walk's channel loop (FMA, reciprocals),
+#: one call per batch; :func:`flamespec.transport.walk_numba.walk_kernel` binds ``_op_update`` (the channel loop).
+channel_lanes = Spec(_channel_lanes, fastmath=FASTMATH, error_model="numpy", _nrt=False)

@@ -39,9 +39,9 @@ from flamespec.transport.majorant import block_exit, block_of, skip_to
 from flamespec.transport.rte import (add_background, is_thin, segment_end, segment_midpoint, segment_update,
                                     segment_update_optical, segment_update_thin)
 from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
-from flamespec.transport.walk_batch import walk_xyz_block
+from flamespec.transport.walk_batch import MAX_LANE_ABSORBERS, channel_lanes, walk_channels_block, walk_xyz_block
 
-__all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "walk_kernel"]
+__all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "MAX_LANE_ABSORBERS", "walk_kernel"]
 
 #: From this many channels on, the channel loop uses the vectorisable exponential (no libm call).
 VECTOR_MIN_CHANNELS = 8
@@ -491,13 +491,17 @@ _BLOCK = dict(inline="never", nogil=True, fastmath=False, error_model="numpy", _
 _KERNELS = {}
 
 
-def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None):
+def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batched: bool = True):
     """The compiled walk for a stepper (``"straight"``, ``"bent"``) and an operation (``"xyz"``,
     ``"channels"``), parallel over blocks of rays or serial (``nogil``, for the path tracer's worker threads).
 
+    ``batched`` (straight stepper only): the block walk of :mod:`flamespec.transport.walk_batch` (samples in
+    vectorised batches; for ``channels`` only without extra extinction and with at most
+    ``MAX_LANE_ABSORBERS`` absorbers, which the caller checks); False: the generic one.
     ``factory`` (a :class:`flamespec.transport.kernels.Factory`) defaults to the process-wide cached one."""
     f = default_factory() if factory is None else factory
-    key = (stepper, operation, bool(parallel), id(f))
+    batched = bool(batched) and stepper == "straight"
+    key = (stepper, operation, bool(parallel), id(f), batched)
     kern = _KERNELS.get(key)
     if kern is None or kern[0] is not f:
         start, nxt, finish = STEPPERS[stepper]
@@ -505,9 +509,11 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None):
         rebind = {"_step_start": start, "_step_next": nxt, "_step_finish": finish, "_op_start": o_start,
                   "_op_segment": o_segment, "_op_finish": o_finish}
         block = _walk_block
-        if (stepper, operation) == ("straight", "xyz"):   # samples in batches, vectorised (walk_batch)
+        if batched:   # samples in batches, vectorised (walk_batch)
             rebind["_step_fill"] = _straight_fill
-            block = walk_xyz_block
+            block = walk_xyz_block if operation == "xyz" else walk_channels_block
+            rebind["_op_lanes"] = Spec(channel_lanes.fn, rebind={"_op_update": _channels_update_py},
+                                       **channel_lanes.options)
         rebind["_walk_block"] = Spec(block, rebind=rebind, **_BLOCK)
         kern = (f, f.jit(_walk, rebind=rebind, parallel=bool(parallel), nogil=True, fastmath=False,
                          error_model="numpy"))

@@ -6,14 +6,14 @@ import pytest
 
 from flamespec.transport import interp, rte
 from flamespec.transport.grid import GridSpec
-from flamespec.transport.march_numpy import march_numpy
+from flamespec.transport.march_numpy import march_numpy, prepare_march
 from flamespec.transport.medium import Medium, MediumTables
 
 nbm = pytest.importorskip("flamespec.transport.march_numba")
 from flamespec.transport.kernels import default_factory  # noqa: E402
 
 
-def _medium(seed, n_absorbers, grid_kind, shape=(9, 8, 7), nT=17, kappa_scale=30.0, empty=2):
+def _medium(seed, n_absorbers, grid_kind, shape=(9, 8, 7), nT=17, kappa_scale=30.0, empty=2, n_channels=3):
     rng = np.random.default_rng(seed)
     if grid_kind == "uniform_T":
         Tg = np.linspace(300.0, 3000.0, nT)
@@ -21,9 +21,9 @@ def _medium(seed, n_absorbers, grid_kind, shape=(9, 8, 7), nT=17, kappa_scale=30
         Tg = 1.0 / np.linspace(1.0 / 300.0, 1.0 / 3000.0, nT)
     else:
         Tg = np.sort(np.r_[300.0, rng.uniform(300.0, 3000.0, nT - 2), 3000.0])
-    kap = rng.uniform(0.0, kappa_scale, (n_absorbers, nT, 3))
-    em = rng.uniform(0.0, 5.0, (n_absorbers, nT, 3))
-    tab = MediumTables(Tg, kap, em, [f"a{i}" for i in range(n_absorbers)], "xyz")
+    kap = rng.uniform(0.0, kappa_scale, (n_absorbers, nT, n_channels)) * (0.1 + rng.random(n_channels))
+    em = rng.uniform(0.0, 5.0, (n_absorbers, nT, n_channels))
+    tab = MediumTables(Tg, kap, em, [f"a{i}" for i in range(n_absorbers)], "xyz" if n_channels == 3 else "spectral")
     grid = GridSpec((-1.0, -1.0, -1.0), (1.0, 1.5, 1.0), shape)
     W = rng.uniform(0.0, 1.5, (n_absorbers, *shape))
     W[:, :, :, :empty] = 0.0   # empty space for the skipping
@@ -121,3 +121,40 @@ def test_checked_table_interval_is_verified_or_flagged(grid_kind):
             assert i == i_ref and f == f_ref
     if grid_kind != "general":
         assert n_ok == Ts.size
+
+
+@pytest.mark.parametrize("n_channels", [12, 80])
+@pytest.mark.parametrize("n_absorbers, grid_kind", [(1, "uniform_inv_T"), (2, "general"), (3, "uniform_T"),
+                                                    (9, "uniform_T")])
+def test_batched_channel_walk_agrees_with_numpy(n_channels, n_absorbers, grid_kind):
+    """Many channels in batches (at most MAX_LANE_ABSORBERS absorbers; 9 takes the generic walk): the numpy
+    reference to rounding, thin and thick samples, with and without termination (same stopping sample)."""
+    med = _medium(20 + n_absorbers, n_absorbers, grid_kind, n_channels=n_channels, kappa_scale=300.0)
+    o, d, u = _rays(21, n=1500)
+    for t_min in (0.0, 1e-3):
+        ref, Tref = march_numpy(med, o, d, offsets=u, t_min_transmittance=t_min, return_transmittance=True)
+        fast, Tfast = nbm.march_numba(med, o, d, offsets=u, t_min_transmittance=t_min, skip_empty=False,
+                                      return_transmittance=True)
+        if t_min:
+            assert (Tref.max(axis=1) < t_min).sum() > 50
+        assert np.abs(fast - ref).max() <= 1e-13 * np.abs(ref).max()
+        assert np.abs(Tfast - Tref).max() <= 1e-13
+
+
+def test_batched_and_generic_channel_walks_are_identical():
+    """The batched channel walk runs the generic walk's channel loop with the same flags: bit for bit."""
+    from flamespec.transport.walk_numba import walk_kernel
+
+    med = _medium(31, 2, "uniform_inv_T", n_channels=16, kappa_scale=100.0)
+    o, d, u = _rays(32, n=800)
+    o2, d2, ds, u2, bg = prepare_march(med, o, d, 0.5, True, 0, u, None)
+    t0, t1 = med.grid.ray_box(o2, d2)
+    out = []
+    for batched in (True, False):
+        kern = walk_kernel("straight", "channels", False, batched=batched)
+        L = np.zeros((o2.shape[0], 16))
+        T = np.zeros((o2.shape[0], 16))
+        kern(o2, d2, t0, t1, u2, float(ds), bg, nbm.medium_arguments(med), nbm._no_skip(),
+             nbm.operation_arguments(16, t_min=1e-3), 32, np.arange(o2.shape[0]), L, T, np.zeros((o2.shape[0], 1)))
+        out.append((L, T))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
