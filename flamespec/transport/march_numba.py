@@ -136,9 +136,10 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     out_T = np.empty((n, nC))
     out_x = np.zeros((n, n_extra))
     if n:
-        # samples in vectorised batches (walk_batch): straight rays, any XYZ walk, and channel walks without
-        # extra extinction and with at most MAX_LANE_ABSORBERS absorbers
-        batched = xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS)
+        # samples in vectorised batches (walk_batch): parallel straight walks in XYZ, and with channels without
+        # extra extinction and with at most MAX_LANE_ABSORBERS absorbers; the serial walks (the path tracer's
+        # small batches) keep the generic kernel, so a cold start compiles no extra kernel
+        batched = parallel and (xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS))
         kern = walk_kernel(stepper, "xyz" if xyz else "channels", parallel, kernels, batched=batched)
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
