@@ -12,11 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.special import erf
 
 from flamespec.backend import DEFAULT_BACKEND
 from flamespec.errors import ValidationError
 from flamespec.spectra import lineshape as _ls
-from flamespec.spectra.deposit import DEFAULT_WING_CUTOFF, deposit, half_window
+from flamespec.spectra.deposit import DEFAULT_WING_CUTOFF, PROFILES as PROFILES_CODE, deposit, half_window
 from flamespec.spectra.deposit_wavenumber import deposit_line_data
 from flamespec.spectra.grid import SpectralGrid
 from flamespec.spectra.linedata import LineData
@@ -75,7 +76,9 @@ def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *
     nothing).  The rest are ranked by score_i = max_t S_i,t phi_peak,i,t / M_t (an upper bound of the line's
     relative contribution to any bin, phi_peak = min(profile maximum, 1 / smallest bin width)), weakest first; the
     longest prefix of that ranking whose removal satisfies the inequality above, evaluated exactly by
-    depositing the removed lines, is removed (bisection: the removed sum only grows with the prefix).
+    depositing the removed lines, is removed (bisection: the removed sum only grows with the prefix); a trial
+    chunk with a line whose own peak provably exceeds epsilon (a lower bound of its bin mass) is rejected without
+    being deposited, the same decision the deposition would reach.
 
     Parameters
     ----------
@@ -146,8 +149,15 @@ def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *
     lo = min(int(np.searchsorted(cums, eps, side="right")), order.size)
     prefix = np.asarray(spectrum(order[:lo]), dtype=float).reshape(full.shape) if lo else np.zeros_like(full)
     step, hi = max(64, lo), None      # invariant: removing order[:lo] keeps the bound, order[:hi] breaks it
+    # a chunk whose lines alone provably exceed the bound (_chunk_floor) fails without being deposited: the same
+    # decision as the deposited trial (every contribution >= 0), so the same prefix
+    direct = ld.profile_axis == "wavelength" and getattr(grid, "axis", "wavelength") == "wavelength"
+    floor = _chunk_floor(ld, S, dg, gl, edges, M, profile, W) if direct else None
     while lo < order.size and (hi is None or hi - lo > 1):
         n = min(step, order.size - lo) if hi is None else (hi - lo) // 2
+        if floor is not None and float(floor[order[lo:lo + n]].max()) > eps:
+            hi = lo + n
+            continue
         trial = prefix + np.asarray(spectrum(order[lo:lo + n]), dtype=float).reshape(full.shape)
         if float((trial.max(axis=-1) / M).max()) <= eps:
             prefix, lo = trial, lo + n
@@ -159,3 +169,31 @@ def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *
     return CullResult(keep, bound, L, int(keep.sum()), n_unreach)
 
 
+
+
+def _chunk_floor(ld, S, dg, gl, edges, M, profile, W) -> np.ndarray:
+    """Per line, a lower bound of ``max_t max_k sigma_{i,t,k} / M_t`` (its own bin-averaged cross-section relative to
+    the full spectrum's peak), 0 where none is known.
+
+    The bins covering ``[x0 - D, x0 + D]``, D = max(Doppler, Lorentz HWHM) (inside the grid and the line's window),
+    hold at least the mass P(|X| <= D) >= P(|G| <= D/2) P(|L| <= D/2) of X = G + L (Voigt: the sum of independent
+    Gaussian and Lorentzian deviates, the profile being their convolution: Armstrong 1967, JQSRT 7, 61; a pure
+    profile takes its own P(|X| <= D)), with P(|G| <= a) =
+    erf(a sqrt(ln 2) / HWHM_G) and P(|L| <= a) = (2 / pi) arctan(a / HWHM_L); their largest bin average is at least
+    that mass over their width.  A factor 1 - 1e-6 covers the deposition's own approximations (~1e-13)."""
+    code = PROFILES_CODE[profile] if profile in PROFILES_CODE else -1
+    if code not in (_ls.GAUSSIAN, _ls.LORENTZ, _ls.VOIGT):
+        return np.zeros(S.shape[1])
+    x0 = ld.wavelength
+    D = np.minimum(np.maximum(dg, gl), W)                                  # (nT, L)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pg = lambda a: np.where(dg > 0, erf(a * np.sqrt(np.log(2.0)) / np.where(dg > 0, dg, 1.0)), 1.0)  # noqa: E731
+        pl = lambda a: np.where(gl > 0, np.arctan(a / np.where(gl > 0, gl, 1.0)) * (2.0 / np.pi), 1.0)  # noqa: E731
+        P = pg(D) if code == _ls.GAUSSIAN else pl(D) if code == _ls.LORENTZ else pg(0.5 * D) * pl(0.5 * D)
+    k1 = np.searchsorted(edges, x0 - D, side="right") - 1                 # edges[k1] <= x0 - D
+    k2 = np.searchsorted(edges, x0 + D, side="left")                      # edges[k2] >= x0 + D
+    inside = (D > 0) & (k1 >= 0) & (k2 <= edges.size - 1)
+    width = edges[np.clip(k2, 0, edges.size - 1)] - edges[np.clip(k1, 0, edges.size - 1)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.where(inside & (width > 0), S * P / np.where(width > 0, width, 1.0), 0.0) / M[:, None]
+    return (1.0 - 1e-6) * f.max(axis=0)
