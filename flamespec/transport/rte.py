@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 __all__ = ["phi", "phi_series", "phi_closed", "exp_neg", "exp_phi", "segment_transmittance", "segment_source",
-           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "thin_series", "thin_parts", "segment_end", "segment_midpoint",
+           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "is_short", "segment_update_short", "phi_series_short", "TAU_SHORT", "thin_series", "thin_parts", "segment_end", "segment_midpoint",
            "add_background", "TAU_SERIES"]
 
 #: Below this optical depth :func:`phi` uses its Taylor series (8 terms, truncation error < tau^8/9! <
@@ -204,6 +204,32 @@ def segment_update_optical(L, T_acc, tau, jds):
     ``jds = j ds`` (thin: ``tau < TAU_SERIES``): ``(L + T_acc jds phi(tau), T_acc (1 - tau phi(tau)))`` (P&P eq. 3)."""
     p = phi_series(tau)
     return segment_accumulate(L, T_acc, jds, 1.0, p, 1.0 - tau * p)
+
+
+#: Below this optical depth the phi series to its x^3 term, :func:`phi_series_short`, is exact to double
+#: precision: the series alternates with decreasing terms, so dropping the terms from x^4/5! on changes phi
+#: (~1) by less than x^4/120 <= 2^-53 (half an ulp of 1) for x <= (120 * 2^-53)^(1/4) = 3.4e-4.
+TAU_SHORT = (120.0 * 2.0 ** -53) ** 0.25
+
+
+def phi_series_short(x):
+    """:func:`phi_series` to 4 terms, ``1 - x/2 + x^2/6 - x^3/24`` (Estrin's scheme), for ``0 <= x <= TAU_SHORT``,
+    where the dropped terms are below half an ulp of phi (see :data:`TAU_SHORT`; P&P eq. 3)."""
+    return (_P0 - _P1 * x) + (x * x) * (_P2 - _P3 * x)
+
+
+def segment_update_short(L, T_acc, tau, jds):
+    """:func:`segment_update_optical` for ``tau <= TAU_SHORT`` with :func:`phi_series_short` (the same result to
+    rounding, half the series' multiply-adds; the kernels' channel loop on samples whose optical-depth bound
+    :func:`is_short` holds for every channel; P&P eq. 3)."""
+    p = phi_series_short(tau)
+    return segment_accumulate(L, T_acc, jds, 1.0, p, 1.0 - tau * p)
+
+
+def is_short(kappa_bound, ds):
+    """Whether a segment of length ``ds`` whose absorption is at most ``kappa_bound`` [m^-1] in every channel
+    has ``kappa_bound ds <= TAU_SHORT`` (:func:`segment_update_short` applies)."""
+    return kappa_bound * ds <= TAU_SHORT
 
 
 def is_thin(kappa_bound, ds):

@@ -36,8 +36,8 @@ from flamespec.transport.interp import (axis_cell, mix, mix_bound, node_pair, no
                                        upper_node, voxel_coordinate)
 from flamespec.transport.kernels import Spec, default_factory
 from flamespec.transport.majorant import block_exit, block_of, skip_to
-from flamespec.transport.rte import (add_background, is_thin, segment_end, segment_midpoint, segment_update,
-                                    segment_update_optical, segment_update_thin)
+from flamespec.transport.rte import (add_background, is_short, is_thin, segment_end, segment_midpoint, segment_update,
+                                    segment_update_optical, segment_update_short, segment_update_thin)
 from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
 from flamespec.transport.walk_batch import MAX_LANE_ABSORBERS, channel_lanes, walk_channels_block, walk_xyz_block
 
@@ -414,7 +414,13 @@ def _channels_update_py(ktab, etab, kb, wa, it, ft, seg, kap, jj, L, Tc, t_min, 
             e0, e1, es = g0, g1, seg
             if not emission:
                 e0, e1, es = 0.0, 0.0, 0.0
-            if last == 0:
+            if last == 0 and is_short(bound, seg):
+                for c in range(nC):  # the 4-term series (exact to rounding there)
+                    L[c], Tc[c] = segment_update_short(L[c], Tc[c], node_pair(g0, g1, ktab[0, it, c],
+                                                                              ktab[0, it + 1, c]),
+                                                       node_pair(e0, e1, etab[0, it, c], etab[0, it + 1, c]))
+                    n_open += Tc[c] >= t_min
+            elif last == 0:
                 for c in range(nC):  # vectorised, no exponential
                     L[c], Tc[c] = segment_update_optical(L[c], Tc[c], node_pair(g0, g1, ktab[0, it, c],
                                                                                 ktab[0, it + 1, c]),

@@ -158,3 +158,20 @@ def test_batched_and_generic_channel_walks_are_identical():
              nbm.operation_arguments(16, t_min=1e-3), 32, np.arange(o2.shape[0]), L, T, np.zeros((o2.shape[0], 1)))
         out.append((L, T))
     assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+
+
+def test_short_series_is_phi_to_rounding():
+    """Below TAU_SHORT the 4-term phi series equals phi to double rounding (P&P eq. 3's emission factor), and
+    the short update equals the 8-term one to an ulp or so; the bound is where the dropped x^4/5! reaches half
+    an ulp of 1."""
+    assert rte.TAU_SHORT ** 4 / 120.0 == pytest.approx(2.0 ** -53, rel=1e-12)
+    short = default_factory().jit(rte.phi_series_short)
+    full = default_factory().jit(rte.phi_series)
+    upd_s = default_factory().jit(rte.segment_update_short)
+    upd = default_factory().jit(rte.segment_update_optical)
+    for x in np.r_[0.0, np.geomspace(1e-12, rte.TAU_SHORT, 500)]:
+        assert abs(short(x) - full(x)) <= 2.3e-16
+        exact = -np.expm1(-x) / x if x > 0 else 1.0
+        assert abs(short(x) - exact) <= 3.4e-16
+        (L, T), (Lr, Tr) = upd_s(0.2, 0.9, x, 1.3), upd(0.2, 0.9, x, 1.3)
+        assert abs(L - Lr) <= 4e-16 * Lr and abs(T - Tr) <= 2.3e-16 * Tr
