@@ -27,7 +27,6 @@ Veach, E., Guibas, L. J. (1995), Optimally combining sampling techniques for Mon
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +38,7 @@ from flamespec.transport.phase import orthonormal_basis
 from flamespec.transport.scatter import march_interval
 
 __all__ = ["cosine_directions", "surface_radiance_mis", "light_density", "active_box", "MisLight", "mis_light",
-           "T_MIN", "ACTIVE_RELATIVE", "LIGHT_RELATIVE"]
+           "triangle_arrays", "T_MIN", "ACTIVE_RELATIVE", "LIGHT_RELATIVE", "PLANE_MIX"]
 
 #: Secondary rays are marched only through the box of voxels whose absorption or emission exceeds this fraction of
 #: the medium's largest (plus one voxel): outside it a ray's radiance changes by at most ACTIVE_RELATIVE x (j_max +
@@ -87,34 +86,113 @@ def light_density(sampler) -> np.ndarray:
 #: walk then spans that box alone.  Unbiased: the cosine BSDF strategy covers every direction (the balance
 #: heuristic's weights still sum to 1 wherever the integrand is positive).
 LIGHT_RELATIVE = 1e-6
+#: Share of the plain emission density in each plane's densities.
+PLANE_MIX = 0.2
+#: Oriented planes with their own light densities, at most (the largest by area, both sides).
+MAX_PLANES = 16
+#: Ring edges (in units of the flame's RMS radius ``sigma`` about its emission centroid) of the lateral distance of a
+#: point from the centroid's foot on its plane; ring b's densities use the distance ``RING_AT[b] sigma``.
+RING_EDGES = (1.0, 2.0, 4.0, 8.0, 16.0)
+RING_AT = (0.5, 1.5, 3.0, 6.0, 12.0, 24.0)
+
+
+def triangle_arrays(scene):
+    """``(v0, e1, e2)`` (F, 3) of the scene's triangles in :class:`~flamespec.render.geometry.Scene`'s order."""
+    tris = [m.vertices[m.faces] for m in scene.meshes]
+    t = np.concatenate(tris) if tris else np.zeros((0, 3, 3))
+    return t[:, 0], t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
 
 
 @dataclass(frozen=True, eq=False)
 class MisLight:
-    """The MIS light strategy: ``sampler`` (an emission sampler restricted to its bright voxels), the box ``grid`` of
-    those voxels and the density ``q`` [m^-3] on it (:func:`~flamespec.render.nee_pdf.direction_pdf`)."""
+    """The MIS light strategy: densities ``q_r`` [m^-3] on the box ``grid`` of the bright voxels (``density`` (R, nx,
+    ny, nz)).  Row 0 is the emission sampler's ``q_0``; a point on the oriented plane ``n_k . x = off_k`` of the scene
+    at lateral distance ``rho`` (ring b) from the emission centroid ``c`` uses row ``1 + k B + b``:
+    ``(1 - PLANE_MIX) q_0 g / sum(q_0 g) + PLANE_MIX q_0`` with ``g = h / (h^2 + rho_b^2)^(3/2)``, ``h = max(0, n_k .
+    c_v - off_k)`` the voxel's height above the plane -- ``cos / d^2`` of the irradiance kernel seen from a point
+    ``rho_b`` beside the flame's axis, so that the light samples follow ``j cos / d^2`` (a floor point metres away
+    rarely draws the flame base it sees at grazing incidence; a wall right behind the flame favours the voxels next
+    to it).  Any density is unbiased here: every direction's pdf is evaluated exactly
+    (:func:`~flamespec.render.nee_pdf.direction_pdf`).
+    """
 
-    sampler: object
     grid: GridSpec
     density: np.ndarray
+    normals: np.ndarray
+    offsets: np.ndarray
+    tolerance: float = 0.0
+    centroid: tuple = (0.0, 0.0, 0.0)
+    sigma: float = 1.0
+
+    def __post_init__(self):
+        w = self.density.reshape(self.density.shape[0], -1)
+        cdf = np.cumsum(w, axis=1)
+        cdf /= cdf[:, -1:]
+        object.__setattr__(self, "_flat", (cdf + np.arange(cdf.shape[0])[:, None]).ravel())
+
+    def classes(self, points, normals) -> np.ndarray:
+        """The density row of each surface point: its oriented plane's and ring's, or 0."""
+        rows = np.zeros(points.shape[0], dtype=np.int64)
+        if self.normals.shape[0]:
+            on = (normals @ self.normals.T > 1.0 - 1e-9) & \
+                (np.abs(points @ self.normals.T - self.offsets) <= self.tolerance)
+            hit = np.flatnonzero(on.any(axis=1))
+            k = np.argmax(on[hit], axis=1)
+            v = points[hit] - np.asarray(self.centroid)
+            lat = v - np.sum(v * self.normals[k], axis=1)[:, None] * self.normals[k]
+            b = np.searchsorted(np.asarray(RING_EDGES) * self.sigma, np.linalg.norm(lat, axis=1))
+            rows[hit] = 1 + k * len(RING_AT) + b
+        return rows
+
+    def sample(self, rows, u, rng):
+        """Points [m] drawn from the rows' densities (``u`` in [0, 1) picks the voxel, stratified by the caller)."""
+        nv = int(np.prod(self.density.shape[1:]))
+        k = np.searchsorted(self._flat, rows + u, side="right")
+        v = np.clip(k - rows * nv, 0, nv - 1)
+        ijk = np.stack(np.unravel_index(v, self.density.shape[1:]), axis=1)
+        return np.asarray(self.grid.bounds_min) + (ijk + rng.random((v.size, 3))) * np.asarray(self.grid.spacing)
 
 
-def mis_light(sampler, relative: float = LIGHT_RELATIVE) -> MisLight:
+def mis_light(sampler, scene=None, relative: float = LIGHT_RELATIVE, planes: bool = True) -> MisLight:
     """The MIS light strategy of an :class:`~flamespec.render.pathtrace.EmissionSampler`: voxels below ``relative``
-    of the largest probability dropped, the rest renormalised, on the box of the voxels kept."""
-    keep = sampler.prob > relative * sampler.prob.max(initial=0.0)
-    if not keep.any():
-        return MisLight(sampler, sampler.grid, light_density(sampler))
-    s = copy.copy(sampler)
-    s.prob = np.where(keep, sampler.prob, 0.0) / sampler.prob[keep].sum()
-    s.cdf = np.cumsum(s.prob)
-    idx = np.argwhere(keep.reshape(sampler.shape))
-    i0, i1 = idx.min(axis=0), idx.max(axis=0) + 1
+    of the largest probability dropped, the rest renormalised, on the box of the voxels kept; with a ``scene`` (and
+    ``planes``) densities per oriented plane of its triangles and ring (:class:`MisLight`)."""
     g = sampler.grid
     lo, h = np.asarray(g.bounds_min, dtype=float), np.asarray(g.spacing, dtype=float)
+    keep = sampler.prob > relative * sampler.prob.max(initial=0.0)
+    if not keep.any():
+        keep = np.ones_like(keep)
+    idx = np.argwhere(keep.reshape(sampler.shape))
+    i0, i1 = idx.min(axis=0), idx.max(axis=0) + 1
     sub = GridSpec(lo + i0 * h, lo + i1 * h, tuple(int(k) for k in i1 - i0))
-    q = light_density(s)[i0[0]:i1[0], i0[1]:i1[1], i0[2]:i1[2]]
-    return MisLight(s, sub, np.ascontiguousarray(q))
+    p = np.where(keep, sampler.prob, 0.0).reshape(sampler.shape)[i0[0]:i1[0], i0[1]:i1[1], i0[2]:i1[2]]
+    p = p / p.sum()
+    vol = float(np.prod(h))
+    C = np.stack(np.meshgrid(*[sub.voxel_centres(i) for i in range(3)], indexing="ij"), axis=-1)
+    c = np.tensordot(p, C, axes=3)
+    sigma = float(np.sqrt(np.sum(p * np.sum((C - c) ** 2, axis=-1)))) or float(np.max(h))
+    rows, nrm, off, tol = [p / vol], np.zeros((0, 3)), np.zeros(0), 0.0
+    if scene is not None and planes and scene.meshes:
+        v0, e1, e2 = triangle_arrays(scene)
+        cr = np.cross(e1, e2)
+        area = 0.5 * np.linalg.norm(cr, axis=1)
+        ok = np.flatnonzero(area > 0)
+        n = cr[ok] / (2 * area[ok, None])
+        b = scene.bounds
+        tol = 1e-7 * max(1.0, float(np.linalg.norm(b[1] - b[0])))
+        o = np.sum(n * v0[ok], axis=1)
+        _, first, inv = np.unique(np.round(np.column_stack([n, o / (1e3 * tol)]), 6), axis=0, return_index=True,
+                                  return_inverse=True)
+        top = np.argsort(-np.bincount(inv.ravel(), weights=area[ok]))[:MAX_PLANES // 2]
+        nn, oo = n[first[top]], o[first[top]]
+        nrm, off = np.concatenate([nn, -nn]), np.concatenate([oo, -oo])
+        for k in range(nrm.shape[0]):
+            hk = np.maximum(C @ nrm[k] - off[k], 0.0)
+            for rb in RING_AT:
+                gk = p * hk / (hk * hk + (rb * sigma) ** 2) ** 1.5
+                mix = PLANE_MIX * p + (1.0 - PLANE_MIX) * (gk / gk.sum() if gk.sum() > 0 else p)
+                rows.append(mix / vol)
+    return MisLight(sub, np.ascontiguousarray(np.stack(rows)), nrm, off, tol, c, sigma)
 
 
 def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, record=None, qmc=None) -> np.ndarray:
@@ -156,7 +234,9 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     r = rng.random((nL, m)) if U is None else U[:, :nL].T
     u = ((np.arange(nL)[:, None] + r) / nL).ravel()
     light = tracer.mis_light
-    y, _ = light.sampler.sample(nL * m, rng, u=u)
+    cls = light.classes(p, nrm)
+    rows = np.concatenate([np.tile(cls, nL), cls])
+    y = light.sample(rows[:nL * m], u, rng)
     P = np.concatenate([np.tile(p, (nL, 1)), p])
     N = np.concatenate([np.tile(nrm, (nL, 1)), nrm])
     v = y - P[:nL * m]
@@ -176,7 +256,7 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
         pB = np.maximum(cos, 0.0) / np.pi
     else:
         pB = guide.mixture_pdf(cells[owner], N, D)
-    pL = direction_pdf(P, D, light.grid, light.density, backend=tracer.backend)
+    pL = direction_pdf(P, D, light.grid, light.density, backend=tracer.backend, rows=rows)
     go = np.flatnonzero(cos > 0)
     o2 = P[go] + tracer.eps * N[go]
     t_end = np.full(go.size, np.inf)

@@ -35,13 +35,13 @@ def ray_box_span(o, d, lo, hi):
     return np.maximum(t0, 0.0), t1
 
 
-def _numpy_pdf(o, d, lo, h, shape, q, t0, t1):
+def _numpy_pdf(o, d, lo, h, shape, q, t0, t1, rows):
     n = o.shape[0]
     out = np.zeros(n)
     idx = np.flatnonzero(t1 > t0)
     if not idx.size:
         return out
-    o, d, t, t1 = o[idx], d[idx], t0[idx].copy(), t1[idx]
+    o, d, t, t1, rows = o[idx], d[idx], t0[idx].copy(), t1[idx], rows[idx]
     shp = np.asarray(shape)
     p = o + (t + 1e-12 * (t1 - t))[:, None] * d
     cell = np.clip(np.floor((p - lo) / h).astype(np.int64), 0, shp - 1)
@@ -56,7 +56,7 @@ def _numpy_pdf(o, d, lo, h, shape, q, t0, t1):
         ax = np.argmin(tmax[live], axis=1)
         te = np.minimum(tmax[live, ax], t1[live])
         c = cell[live]
-        acc[live] += q[c[:, 0], c[:, 1], c[:, 2]] * segment_t2(t[live], te)
+        acc[live] += q[rows[live], c[:, 0], c[:, 1], c[:, 2]] * segment_t2(t[live], te)
         t[live] = te
         cell[live, ax] += step[live, ax]
         tmax[live, ax] += tdel[live, ax]
@@ -77,8 +77,9 @@ def _numba_kernel():
         seg = numba.njit(inline="always")(segment_t2)
 
         @numba.njit(parallel=True, cache=True)
-        def kernel(o, d, lo, h, nx, ny, nz, q, t0, t1, out):  # pragma: no cover - compiled
+        def kernel(o, d, lo, h, nx, ny, nz, q, t0, t1, rows, out):  # pragma: no cover - compiled
             for r in numba.prange(o.shape[0]):
+                k = rows[r]
                 t, tend = t0[r], t1[r]
                 if not tend > t:
                     out[r] = 0.0
@@ -112,7 +113,7 @@ def _numba_kernel():
                     if tmax[2] < tmax[ax]:
                         ax = 2
                     te = min(tmax[ax], tend)
-                    acc += q[cell[0], cell[1], cell[2]] * seg(t, te)
+                    acc += q[k, cell[0], cell[1], cell[2]] * seg(t, te)
                     t = te
                     cell[ax] += step[ax]
                     tmax[ax] += tdel[ax]
@@ -124,22 +125,27 @@ def _numba_kernel():
     return _KERNEL
 
 
-def direction_pdf(points, directions, grid, density, backend: str = "auto") -> np.ndarray:
+def direction_pdf(points, directions, grid, density, backend: str = "auto", rows=None) -> np.ndarray:
     """``p(w) = int_0^inf q(x + t w) t^2 dt`` [sr^-1] for rays from ``points`` along unit ``directions``.
 
     Parameters
     ----------
     points, directions : ndarray (N, 3)
     grid : GridSpec of the voxels
-    density : ndarray (nx, ny, nz)
-        The sampling density q per voxel [m^-3].
+    density : ndarray (nx, ny, nz), or (K, nx, ny, nz) with ``rows``
+        The sampling density q per voxel [m^-3] (K densities: ray r uses ``density[rows[r]]``).
     backend : {"auto", "numba", "numpy"}
+    rows : ndarray (N,) int, optional
+        The density of each ray (with a 4-D ``density``).
     """
     o = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     d = np.ascontiguousarray(directions, dtype=np.float64).reshape(-1, 3)
     lo, hi = np.asarray(grid.bounds_min, dtype=float), np.asarray(grid.bounds_max, dtype=float)
     h = np.asarray(grid.spacing, dtype=float)
     q = np.ascontiguousarray(density, dtype=np.float64)
+    if q.ndim == 3:
+        q = q[None]
+    rows = np.zeros(o.shape[0], dtype=np.int64) if rows is None else np.ascontiguousarray(rows, dtype=np.int64)
     t0, t1 = ray_box_span(o, d, lo, hi)
     if backend != "numpy":
         try:
@@ -148,6 +154,6 @@ def direction_pdf(points, directions, grid, density, backend: str = "auto") -> n
             kernel = None
         if kernel is not None:
             out = np.empty(o.shape[0])
-            kernel(o, d, lo, h, q.shape[0], q.shape[1], q.shape[2], q, t0, t1, out)
+            kernel(o, d, lo, h, q.shape[1], q.shape[2], q.shape[3], q, t0, t1, rows, out)
             return out
-    return _numpy_pdf(o, d, lo, h, q.shape, q, t0, t1)
+    return _numpy_pdf(o, d, lo, h, q.shape[1:], q, t0, t1, rows)

@@ -45,7 +45,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from flamespec.errors import ValidationError
-from flamespec.render.nee import T_MIN, surface_radiance_mis
+from flamespec.render.nee import T_MIN, surface_radiance_mis, triangle_arrays
 from flamespec.render.nee_pdf import ray_box_span
 from flamespec.transport.scatter import march_interval
 
@@ -55,13 +55,6 @@ __all__ = ["PatchLights", "build_patch_lights", "triangle_arrays", "PATCHES", "D
 PATCHES = 32768
 #: Share of the uniform area density in the patch distribution (defensive mixture).
 DEFENSIVE = 0.2
-
-
-def triangle_arrays(scene):
-    """``(v0, e1, e2)`` (F, 3) of the scene's triangles in :class:`~flamespec.render.geometry.Scene`'s order."""
-    tris = [m.vertices[m.faces] for m in scene.meshes]
-    t = np.concatenate(tris) if tris else np.zeros((0, 3, 3))
-    return t[:, 0], t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
 
 
 @dataclass(frozen=True, eq=False)

@@ -322,7 +322,7 @@ class PathTracer:
         """The light strategy of :mod:`~flamespec.render.nee` (the sampler on its bright voxels, :class:`~flamespec.
         render.nee.MisLight`)."""
         if getattr(self, "_mis", None) is None:
-            object.__setattr__(self, "_mis", mis_light(self.sampler))
+            object.__setattr__(self, "_mis", mis_light(self.sampler, self.scene if self.has_geometry else None))
         return self._mis
 
     @property

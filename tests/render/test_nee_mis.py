@@ -115,29 +115,47 @@ def test_quasi_random_mis_agrees_with_point_estimator():
 
 
 def test_mis_light_on_its_bright_box_is_exact_and_unbiased():
-    """The MIS light strategy restricted to its bright voxels: its pdf on the sub-box equals the full grid's pdf of the
-    restricted density, and with the cold voxels dropped (relative 0.5) the estimate keeps the point estimator's mean
-    within 4 sigma (the BSDF strategy covers what the light strategy no longer samples)."""
-    from flamespec.render.nee import light_density, mis_light
+    """The MIS light strategy restricted to its bright voxels, with one density per oriented plane of the scene: each
+    row's pdf on the sub-box equals the full grid's pdf of that density embedded in it and integrates to 1 over the
+    sphere; with the cold voxels dropped (relative 0.5) the estimate keeps the point estimator's mean within 4 sigma
+    (the BSDF strategy covers what the light strategy no longer samples)."""
+    from flamespec.render.nee import mis_light
 
     med = emitter_cube(30.0)
     floor = quad_mesh([-3, -3, -S / 2 - 0.02], [6, 0, 0], [0, 6, 0], albedo=0.5)
     scene = Scene([floor], 3)
     pt = PathTracer(med, scene, light_samples=16, bounces=0)
-    light = mis_light(pt.sampler, relative=0.5)
-    assert light.density.shape == (3, 3, 4) and np.all(light.density > 0)       # the hot corner T[3:, 3:, 2:]
+    light = mis_light(pt.sampler, scene, relative=0.5)
+    assert light.density.shape == (13, 3, 3, 4) and np.all(light.density > 0)    # the hot corner T[3:, 3:, 2:]
+    np.testing.assert_allclose(light.density.sum(axis=(1, 2, 3)) * np.prod(light.grid.spacing), 1.0)
     rng = np.random.default_rng(7)
     o = rng.uniform(-0.3, 0.3, (2000, 3))
     d = rng.uniform(-0.02, S / 2, (2000, 3)) - o                  # toward the hot corner and around it
     d /= np.linalg.norm(d, axis=1)[:, None]
-    full = direction_pdf(o, d, med.grid, light_density(light.sampler))
-    np.testing.assert_allclose(direction_pdf(o, d, light.grid, light.density), full, rtol=1e-9, atol=1e-12)
-    assert np.count_nonzero(full) > 100
-    object.__setattr__(pt, "_mis", light)
-    # near the cube, where the BSDF rays see the dropped (cold) voxels often enough to measure their light
+    i0 = np.rint((np.asarray(light.grid.bounds_min) - med.grid.bounds_min) / np.asarray(med.grid.spacing)).astype(int)
+    for k in (0, 1, 6, 12):
+        emb = np.zeros(med.grid.shape)
+        emb[i0[0]:i0[0] + 3, i0[1]:i0[1] + 3, i0[2]:i0[2] + 4] = light.density[k]
+        full = direction_pdf(o, d, med.grid, emb)
+        assert np.count_nonzero(full) > 100
+        rows = np.full(o.shape[0], k)
+        for backend in ("numba", "numpy"):
+            np.testing.assert_allclose(direction_pdf(o, d, light.grid, light.density, backend=backend, rows=rows),
+                                       full, rtol=1e-9, atol=1e-12)
+        u = rng.normal(size=(100_000, 3))
+        u /= np.linalg.norm(u, axis=1)[:, None]
+        pk = direction_pdf(np.tile([0.2, 0.1, -0.07], (u.shape[0], 1)), u, light.grid, light.density,
+                           rows=np.full(u.shape[0], k))
+        assert abs(4 * np.pi * pk.mean() - 1.0) < 4 * 4 * np.pi * pk.std() / np.sqrt(u.shape[0])
+    # points on the floor use the floor's (upward) densities, others the plain one
     x = np.array([0.0, 0.03, 0.06, 0.1])
     pts = np.column_stack([x, np.zeros(4), np.full(4, -S / 2 - 0.02)])
     nrm = np.tile([0.0, 0.0, 1.0], (4, 1))
+    cls = light.classes(pts, nrm)
+    assert np.all(cls > 0) and np.all((cls - 1) // 6 == (cls[0] - 1) // 6)       # one plane, rings by distance
+    assert np.all(light.classes(pts + 0.01, nrm) == 0)
+    object.__setattr__(pt, "_mis", light)
+    # near the cube, where the BSDF rays see the dropped (cold) voxels often enough to measure their light
     alb = np.full((4, 3), 0.5)
     point = PathTracer(med, scene, light_samples=256, bounces=0, estimator="point")
     stats = []
