@@ -3,10 +3,8 @@
 :func:`interp_pair` is ``np.interp(x, xp, fp1), np.interp(x, xp, fp2)`` in one pass: numpy's formula (the slopes
 ``(fp[j+1] - fp[j]) / (xp[j+1] - xp[j])`` once per interval, then ``slope (x - xp[j]) + fp[j]``, ``fp[j]`` where
 ``x == xp[j]`` or ``x`` is the last node, the end values outside, NaN for NaN, numpy's two fallbacks where the
-result is NaN), so the same numbers bit for bit (tested), with the interval found from a first guess on ``xp``'s
-mean spacing corrected by comparisons instead of numpy's binary search per value (the Saha split's nodes are
-uniform in 1/T: the guess is right or one off).  :func:`interp_pair_inverse` takes ``x = 1 / max(T, floor)`` from
-``T`` itself (IEEE max and division: the numbers of ``1.0 / np.maximum(T, floor)``).
+result is NaN), so the same numbers bit for bit (tested), with the interval found from a first guess on ``xp``'s mean spacing corrected by comparisons instead of
+numpy's binary search per value (the Saha split's nodes are uniform in 1/T: the guess is right or one off).
 :func:`flamespec.optics.tables.absorber_fields` uses it for the partition functions at every voxel; importing this
 module imports numba (optional: without it the tables call ``np.interp``).
 
@@ -21,7 +19,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["interp_pair", "interp_pair_inverse"]
+__all__ = ["interp_pair"]
 
 
 @nb.njit(cache=True, nogil=True, fastmath=False)
@@ -34,7 +32,7 @@ def _fallback(v, xp, fp, s, j):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, nogil=True, fastmath=False)
-def _interp_pair(x, xp, fp1, fp2, out1, out2, floor):  # pragma: no cover - compiled (tested via interp_pair)
+def _interp_pair(x, xp, fp1, fp2, out1, out2):  # pragma: no cover - compiled (tested through interp_pair)
     n = xp.size
     s1 = np.empty(max(n - 1, 0))
     s2 = np.empty(max(n - 1, 0))
@@ -45,8 +43,6 @@ def _interp_pair(x, xp, fp1, fp2, out1, out2, floor):  # pragma: no cover - comp
     inv_h = (n - 1) / (xp[n - 1] - x0) if n > 1 and xp[n - 1] > x0 else 0.0
     for k in range(x.size):
         v = x[k]
-        if floor > 0.0:                 # x holds T: v = 1 / max(T, floor), NaN kept (as np.maximum)
-            v = 1.0 / (v if (v > floor or v != v) else floor)
         if n == 1:                      # numpy's one-node case: the end values outside, fp[0] otherwise (NaN too)
             out1[k] = fp1[0]
             out2[k] = fp2[0]
@@ -87,15 +83,5 @@ def interp_pair(x, xp, fp1, fp2) -> tuple[np.ndarray, np.ndarray]:
     flat = np.ascontiguousarray(x).reshape(-1)
     a, b = np.empty(flat.shape), np.empty(flat.shape)
     _interp_pair(flat, np.ascontiguousarray(xp, dtype=np.float64), np.ascontiguousarray(fp1, dtype=np.float64),
-                 np.ascontiguousarray(fp2, dtype=np.float64), a, b, 0.0)
+                 np.ascontiguousarray(fp2, dtype=np.float64), a, b)
     return a.reshape(x.shape), b.reshape(x.shape)
-
-
-def interp_pair_inverse(T, floor, xp, fp1, fp2) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`interp_pair` at ``x = 1.0 / np.maximum(T, floor)`` (``floor > 0``), computed in the same pass."""
-    T = np.asarray(T, dtype=np.float64)
-    flat = np.ascontiguousarray(T).reshape(-1)
-    a, b = np.empty(flat.shape), np.empty(flat.shape)
-    _interp_pair(flat, np.ascontiguousarray(xp, dtype=np.float64), np.ascontiguousarray(fp1, dtype=np.float64),
-                 np.ascontiguousarray(fp2, dtype=np.float64), a, b, float(floor))
-    return a.reshape(T.shape), b.reshape(T.shape)

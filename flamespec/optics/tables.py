@@ -413,10 +413,12 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
 
 
 def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool, out_neutral=None, out_ion=None):
-    """Densities ``n x_neutral`` and (``with_ion``) ``n x_ion`` of populations.ionization_equilibrium, the
-    partition functions interpolated in 1/T from the nodes ``Tn`` (``np.interp``'s numbers,
-    compiled where numba is installed: optics.interp_numba).  Voxel by voxel: a 3-D field one x-plane at a time into
-    the result arrays (``out_*`` or new; no whole-field temporaries), read-only (a medium shares them)."""
+    """Densities of the neutral and (``with_ion``) the ion stage, ``n x_neutral`` and ``n x_ion``, of
+    :func:`~flamespec.spectra.populations.ionization_equilibrium` with the partition functions interpolated in 1/T
+    from the nodes ``Tn`` (``np.interp``'s numbers; compiled, both tables in one pass, where numba is installed:
+    :mod:`flamespec.optics.interp_numba`).  Every step is voxel by voxel, so a 3-D field is done one x-plane at a
+    time into the two result arrays (``out_*`` or new; the same numbers as on the whole field, without a dozen
+    whole-field temporaries: at 256^3 each is 62 MB); the results are read-only (a medium shares them)."""
     Zn_nodes = sp.partition(Tn)[::-1]
     Zi_nodes = np.asarray(sp.ion_partition(Tn))[::-1]
     if np.any(n < 0) or np.any(np.asarray(background) < 0):
@@ -424,7 +426,7 @@ def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool, out_neutral=No
     interp = _interp_pair()
 
     def split(Ti, ni, out_neutral, out_ion):
-        zn, zi = interp(Ti, inv_Tn, Zn_nodes, Zi_nodes)           # at 1 / max(T, 1e-300)
+        zn, zi = interp(1.0 / np.maximum(Ti, 1e-300), inv_Tn, Zn_nodes, Zi_nodes)
         y, x = ionization_fractions(saha_ratio(Ti, zn, zi, sp.ionization_energy), ni, background,
                                     ion=out_ion is not None)
         np.multiply(ni, y, out=out_neutral)
@@ -445,12 +447,11 @@ def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool, out_neutral=No
 
 
 def _interp_pair():
-    """``(T, xp, fp1, fp2) -> np.interp(x, xp, fp1), np.interp(x, xp, fp2)`` at ``x = 1 / max(T, 1e-300)``."""
+    """``(x, xp, fp1, fp2) -> (np.interp(x, xp, fp1), np.interp(x, xp, fp2))``: compiled where numba is installed."""
     if resolve_backend(DEFAULT_BACKEND) == "numba":
         from flamespec.optics import interp_numba
-        return lambda T, xp, fp1, fp2: interp_numba.interp_pair_inverse(T, 1e-300, xp, fp1, fp2)
-    return lambda T, xp, fp1, fp2: (lambda x: (np.interp(x, xp, fp1), np.interp(x, xp, fp2)))(
-        1.0 / np.maximum(T, 1e-300))
+        return interp_numba.interp_pair
+    return lambda x, xp, fp1, fp2: (np.interp(x, xp, fp1), np.interp(x, xp, fp2))
 
 
 def scene_spectra(fields: dict[str, np.ndarray], T_min: float, T_max: float, pressure: float, path_length: float,

@@ -105,8 +105,7 @@ def saha_ratio(T, Z_neutral, Z_ion, ionization_energy) -> np.ndarray:
     Zn = evaluate_partition(Z_neutral, T)
     Zi = evaluate_partition(Z_ion, T)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
-        # (a nonzero scalar chi: the quotient itself, the values np.where would copy)
-        x = chi / (C.k * T) if chi.ndim == 0 and chi != 0.0 and T.ndim else np.where(chi == 0.0, 0.0, chi / (C.k * T))
+        x = np.where(chi == 0.0, 0.0, chi / (C.k * T))
         log_S = (np.log(2.0 * Zi / Zn) + 1.5 * np.log(2.0 * np.pi * C.m_e * C.k * T / C.h**2) - x)
         return np.exp(log_S)
 
@@ -214,8 +213,6 @@ def ionization_fractions(S, n_total, n_e_background=0.0, *, ion: bool = True):
         sqrt_D = np.hypot(B, 2.0 * np.sqrt(n) * np.sqrt(S))
         x = 2.0 * S / (B + sqrt_D) if ion else None
         y = 2.0 * (n + b) / (2.0 * n + B + sqrt_D)
-    if np.ndim(S) and np.ndim(y) and float(np.min(S)) > 0.0:
-        return y, x                 # no S = 0 anywhere: the values the two np.where below would copy
     zero = S == 0.0
     if ion:
         x = np.where(zero, 0.0, x)

@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("numba")
 
-from flamespec.optics.interp_numba import interp_pair, interp_pair_inverse  # noqa: E402
+from flamespec.optics.interp_numba import interp_pair  # noqa: E402
 from flamespec.optics.tables import temperature_nodes  # noqa: E402
 
 
@@ -48,15 +48,3 @@ def test_saha_split_fields_do_not_depend_on_numba(monkeypatch):
     assert list(fast) == list(ref) and len(ref) >= 3
     for name in ref:
         np.testing.assert_array_equal(fast[name], ref[name])
-
-
-def test_interp_pair_inverse_is_numpy_on_one_over_max_T():
-    rng = np.random.default_rng(5)
-    Tn = temperature_nodes(290.0, 2300.0, 1024)
-    xp = 1.0 / Tn[::-1]
-    fp1, fp2 = 2.0 + np.cumsum(rng.random(1024)), np.exp(-rng.random(1024))
-    T = np.concatenate([rng.uniform(290.0, 2300.0, 2996), Tn, [0.0, -0.0, 1e-320, np.nan, np.inf, 5000.0]])
-    a, b = interp_pair_inverse(T.reshape(3, -1), 1e-300, xp, fp1, fp2)
-    x = 1.0 / np.maximum(T, 1e-300)
-    np.testing.assert_array_equal(a.ravel(), np.interp(x, xp, fp1))
-    np.testing.assert_array_equal(b.ravel(), np.interp(x, xp, fp2))
