@@ -26,7 +26,12 @@ channel (a per-node kappa bound, :attr:`flamespec.transport.medium.MediumTables.
 exponential-free series update with the node weights times the segment length formed once; in the
 three-channel path, thin segments (``tau < TAU_SERIES``) take ``exp(-tau) = 1 - tau phi(tau)`` from the phi
 series instead of calling libm (:func:`flamespec.transport.rte.segment_update_thin`; within ~1 ulp; 512^2
-pool-fire XYZ march 2.43 -> 1.94 s on a 2-core machine, where nearly every soot segment is thin).
+pool-fire XYZ march 2.43 -> 1.94 s on a 2-core machine, where nearly every soot segment is thin); the parallel
+straight walks take their samples 8 at a time (:mod:`flamespec.transport.walk_batch`: cell, T, table interval,
+weights and in XYZ the coefficients and phi series in vectorised lane loops; pool fire 512^2, XYZ 69.5 -> 45.1
+and 80 bins 144.9 -> 108.0 core-ns per sample), and from ``VECTOR_MIN_CHANNELS`` channels on a sample whose
+optical-depth bound is below :data:`flamespec.transport.rte.TAU_SHORT` takes the 4-term phi series (exact to
+rounding there).
 
 Agreement with the numpy reference (which keeps ``numpy.exp``): per segment the kernels differ from
 :func:`flamespec.transport.rte.segment_update` by a few ulp -- the libm-free exponential (< 1e-15 relative,
