@@ -240,7 +240,7 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     P = np.concatenate([np.tile(p, (nL, 1)), p])
     N = np.concatenate([np.tile(nrm, (nL, 1)), nrm])
     v = y - P[:nL * m]
-    dL = v / np.maximum(np.linalg.norm(v, axis=1), 1e-300)[:, None]
+    dL = v / np.maximum(np.sqrt(np.einsum("ij,ij->i", v, v)), 1e-300)[:, None]
     dB = (cosine_directions(nrm, rng.random(m), rng.random(m)) if U is None
           else cosine_directions(nrm, U[:, nL], U[:, nL + 1]))
     if guide is not None:
@@ -264,14 +264,15 @@ def surface_radiance_mis(tracer, points, normals, albedo, rng, depth: int = 0, r
     if tracer.has_geometry:
         hit = tracer.scene.intersect(o2, D[go])
         t_end = hit.t
-    ta, tb = ray_box_span(o2, D[go], *tracer.active_box)
+    ta, tb = ray_box_span(o2, D[go], *tracer.active_box, backend=tracer.backend)
     Le, Tr = march_interval(tracer.medium, o2, D[go], ta, np.minimum(t_end, tb), ds=tracer.shadow_step,
                             offsets=rng.random(go.size),
                             emission=True, extra_extinction=tracer.extinction, backend=tracer.backend,
                             t_min_transmittance=T_MIN)
     wgt = (cos[go] / np.pi) / (nL * pL[go] + pB[go])
-    direct = np.zeros((m, nC))
-    np.add.at(direct, owner[go], Le * wgt[:, None])
+    contrib = np.zeros((nL + 1, m, nC))                                 # row r belongs to point r % m
+    contrib.reshape(-1, nC)[go] = Le * wgt[:, None]
+    direct = contrib.sum(axis=0)
     out = a * direct
     # indirect light along the BSDF ray (rho * Tr * L_in * cos / (pi p_B)): the surface it hits, or the background
     b_rows = np.flatnonzero(go >= nL * m)

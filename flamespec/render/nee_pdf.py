@@ -25,8 +25,48 @@ def segment_t2(t0, t1):
     return (t1 * t1 * t1 - t0 * t0 * t0) / 3.0
 
 
-def ray_box_span(o, d, lo, hi):
-    """Entry and exit parameters (t >= 0) of rays through the box ``[lo, hi]`` (empty when exit <= entry)."""
+_SPAN = None
+
+
+def _span_kernel():
+    global _SPAN
+    if _SPAN is None:
+        import numba
+
+        @numba.njit(nogil=True, cache=True)
+        def span(o, d, lo, hi, t0, t1):  # pragma: no cover - compiled
+            for r in range(o.shape[0]):
+                a, b = 0.0, np.inf
+                for k in range(3):
+                    if d[r, k] != 0.0:
+                        inv = 1.0 / d[r, k]
+                        ta, tb = (lo[k] - o[r, k]) * inv, (hi[k] - o[r, k]) * inv
+                        if ta > tb:
+                            ta, tb = tb, ta
+                        a = max(a, ta)
+                        b = min(b, tb)
+                    elif o[r, k] < lo[k] or o[r, k] > hi[k]:
+                        a = np.inf
+                t0[r], t1[r] = a, b
+
+        _SPAN = span
+    return _SPAN
+
+
+def ray_box_span(o, d, lo, hi, backend: str = "auto"):
+    """Entry and exit parameters (t >= 0) of rays through the box ``[lo, hi]`` (empty when exit <= entry); the
+    slab method (Kay & Kajiya 1986), numba or the numpy reference."""
+    if backend != "numpy":
+        try:
+            kernel = _span_kernel()
+        except ImportError:
+            kernel = None
+        if kernel is not None:
+            o = np.ascontiguousarray(o, dtype=np.float64).reshape(-1, 3)
+            t0, t1 = np.empty(o.shape[0]), np.empty(o.shape[0])
+            kernel(o, np.ascontiguousarray(d, dtype=np.float64).reshape(-1, 3), np.asarray(lo, dtype=np.float64),
+                   np.asarray(hi, dtype=np.float64), t0, t1)
+            return t0, t1
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / d
         ta, tb = (lo - o) * inv, (hi - o) * inv
@@ -146,7 +186,7 @@ def direction_pdf(points, directions, grid, density, backend: str = "auto", rows
     if q.ndim == 3:
         q = q[None]
     rows = np.zeros(o.shape[0], dtype=np.int64) if rows is None else np.ascontiguousarray(rows, dtype=np.int64)
-    t0, t1 = ray_box_span(o, d, lo, hi)
+    t0, t1 = ray_box_span(o, d, lo, hi, backend=backend)
     if backend != "numpy":
         try:
             kernel = _numba_kernel()

@@ -178,7 +178,7 @@ class PatchLights:
             go = go[~tracer.scene.occluded(o[go], w[go], d[go] - 2 * tracer.eps)]
         if not go.size:
             return out
-        ta, tb = ray_box_span(o[go], w[go], *tracer.active_box)
+        ta, tb = ray_box_span(o[go], w[go], *tracer.active_box, backend=tracer.backend)
         _, Tr = march_interval(tracer.medium, o[go], w[go], ta, np.minimum(d[go], tb), ds=tracer.shadow_step,
                                offsets=rng.random(go.size), emission=False, extra_extinction=tracer.extinction,
                                backend=tracer.backend, t_min_transmittance=T_MIN)

@@ -164,3 +164,21 @@ def test_mis_light_on_its_bright_box_is_exact_and_unbiased():
         stats.append((L.mean(axis=0), L.std(axis=0, ddof=1) / np.sqrt(L.shape[0])))
     (m, e), (m0, e0) = stats
     assert np.all(np.abs(m - m0) <= 4 * np.hypot(e, e0)), m / m0
+
+
+def test_ray_box_span_backends_agree():
+    from flamespec.render.nee_pdf import ray_box_span
+
+    rng = np.random.default_rng(3)
+    o = rng.uniform(-2, 2, (3000, 3))
+    d = rng.normal(size=(3000, 3))
+    d[:300, 0] = 0.0                                   # rays parallel to a slab
+    d[300:400, 1:] = 0.0
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    lo, hi = np.array([-0.5, -0.2, 0.0]), np.array([0.7, 0.4, 1.1])
+    a0, a1 = ray_box_span(o, d, lo, hi, backend="numpy")
+    b0, b1 = ray_box_span(o, d, lo, hi, backend="numba")
+    hit = a1 > a0
+    assert hit.sum() > 100 and hit[:400].sum() > 5 and np.array_equal(hit, b1 > b0)
+    np.testing.assert_allclose(b0[hit], a0[hit], rtol=1e-12)
+    np.testing.assert_allclose(b1[hit], a1[hit], rtol=1e-12)
