@@ -172,6 +172,8 @@ _REFS = (
               "direct lighting calculations", "ACM TOG 15(1), 1-36", "10.1145/226150.226151"),
     Reference("Hesterberg 1995", "Hesterberg, T.", 1995, "Weighted average importance sampling and defensive "
               "mixture distributions", "Technometrics 37(2), 185-194", "10.1080/00401706.1995.10484303"),
+    Reference("Kay & Kajiya 1986", "Kay, T. L., Kajiya, J. T.", 1986, "Ray tracing complex scenes",
+              "SIGGRAPH 86, Computer Graphics 20(4), 269-278", "10.1145/15886.15916"),
     Reference("Harris 1978", "Harris, F. J.", 1978, "On the use of windows for harmonic analysis with the discrete "
               "Fourier transform", "Proc. IEEE 66, 51-83", "10.1109/PROC.1978.10837"),
     Reference("colour-science", "Mansencal, T. et al.", 2024, "Colour: colour science for Python",
