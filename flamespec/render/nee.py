@@ -8,7 +8,8 @@ marcher computes per ray, self-absorption included.  Two strategies sample ``w``
 * **light (next-event estimation toward the flame)**: ``n_L`` points ``y`` drawn with the emission-proportional
   voxel density ``q`` of :class:`~flamespec.render.pathtrace.EmissionSampler`, ``w = (y - x) / |y - x|``, whose
   solid-angle density ``p_L(w) = int q(x + t w) t^2 dt`` is computed exactly (:func:`flamespec.render.nee_pdf.
-  direction_pdf`);
+  direction_pdf`); the density is restricted to the bright voxels and, for points on a plane of the scene,
+  weighted by the irradiance kernel ``cos / d^2`` seen from the point's ring about the flame (:class:`MisLight`);
 * **BSDF**: one cosine-weighted direction, ``p_B = cos(theta) / pi``; the same ray carries the indirect light
   (the surface it hits, or the background).
 
