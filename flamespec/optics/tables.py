@@ -43,10 +43,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from flamespec.backend import DEFAULT_BACKEND, resolve_backend
 from flamespec.databases import catalogue as cat
 from flamespec.errors import OptionError, UnknownSpeciesError, ValidationError
 from flamespec.optics.colorimetry import cmf_bin_weights, radiance_to_XYZ
+from flamespec.optics.saha_split import saha_split
 from flamespec.species_names import format_spectrum, is_element
 from flamespec.spectra import bundled
 from flamespec.spectra.bands import band_species, is_band_species
@@ -55,7 +55,6 @@ from flamespec.spectra.cross_sections import species_table
 from flamespec.spectra.deposit import PROFILES
 from flamespec.spectra.grid import SpectralGrid
 from flamespec.spectra.planck import planck_radiance_band
-from flamespec.spectra.populations import ionization_fractions, saha_ratio
 from flamespec.spectra.refinement import refine_around_lines, suggest_refinement
 from flamespec.spectra.soot import SOOT_MODELS, soot_absorption_coefficient
 from flamespec.validate import require_bool, require_choice, require_int, require_number
@@ -400,7 +399,7 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
         buf = np.empty((len(rows) + stack_rows,) + T.shape) if stack_rows > 0 else None
         out = {s: None if buf is None else buf[i] for i, s in enumerate(rows)}
         for n, sp, neutral, ion in todo:
-            fields[neutral], i_f = _saha_split(T, n, sp, Tn, 1.0 / Tn[::-1], electron_density_background,
+            fields[neutral], i_f = saha_split(T, n, sp, Tn, 1.0 / Tn[::-1], electron_density_background,
                                                ion is not None, out[neutral], out.get(ion))
             if ion is not None:
                 fields[ion] = i_f
@@ -410,48 +409,6 @@ def absorber_fields(temperature, number_density, soot_volume_fraction=None, *,
     elif fv is not None:
         skipped["soot"] = "zero volume fraction everywhere"
     return fields, skipped
-
-
-def _saha_split(T, n, sp, Tn, inv_Tn, background, with_ion: bool, out_neutral=None, out_ion=None):
-    """Densities of the neutral and (``with_ion``) the ion stage, ``n x_neutral`` and ``n x_ion``, of
-    :func:`~flamespec.spectra.populations.ionization_equilibrium` with the partition functions interpolated in 1/T
-    from the nodes ``Tn`` (``np.interp``'s numbers; compiled, both tables in one pass, where numba is installed:
-    :mod:`flamespec.optics.interp_numba`).  Every step is voxel by voxel, so a 3-D field is done one x-plane at a
-    time into the two result arrays (``out_*`` or new; the same numbers as on the whole field, without a dozen
-    whole-field temporaries: at 256^3 each is 62 MB); the results are read-only (a medium shares them)."""
-    Zn_nodes = sp.partition(Tn)[::-1]
-    Zi_nodes = np.asarray(sp.ion_partition(Tn))[::-1]
-    if np.any(n < 0) or np.any(np.asarray(background) < 0):
-        raise ValidationError("number densities must be >= 0 m^-3")
-    interp = _interp_pair()
-
-    def split(Ti, ni, out_neutral, out_ion):
-        zn, zi = interp(1.0 / np.maximum(Ti, 1e-300), inv_Tn, Zn_nodes, Zi_nodes)
-        y, x = ionization_fractions(saha_ratio(Ti, zn, zi, sp.ionization_energy), ni, background,
-                                    ion=out_ion is not None)
-        np.multiply(ni, y, out=out_neutral)
-        if out_ion is not None:
-            np.multiply(ni, x, out=out_ion)
-
-    neutral = np.empty(T.shape) if out_neutral is None else out_neutral
-    ion = (np.empty(T.shape) if out_ion is None else out_ion) if with_ion else None
-    if T.ndim == 3:
-        for i in range(T.shape[0]):
-            split(T[i], n[i], neutral[i], None if ion is None else ion[i])
-    else:
-        split(T, n, neutral, ion)
-    for a in (neutral, ion):
-        if a is not None:
-            a.flags.writeable = False
-    return neutral, ion
-
-
-def _interp_pair():
-    """``(x, xp, fp1, fp2) -> (np.interp(x, xp, fp1), np.interp(x, xp, fp2))``: compiled where numba is installed."""
-    if resolve_backend(DEFAULT_BACKEND) == "numba":
-        from flamespec.optics import interp_numba
-        return interp_numba.interp_pair
-    return lambda x, xp, fp1, fp2: (np.interp(x, xp, fp1), np.interp(x, xp, fp2))
 
 
 def scene_spectra(fields: dict[str, np.ndarray], T_min: float, T_max: float, pressure: float, path_length: float,

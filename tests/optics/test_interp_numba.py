@@ -37,13 +37,14 @@ def test_interp_pair_on_irregular_nodes():
 
 
 def test_saha_split_fields_do_not_depend_on_numba(monkeypatch):
+    import flamespec.optics.saha_split as saha_split
     import flamespec.optics.tables as tables
 
     rng = np.random.default_rng(3)
     T = rng.uniform(300.0, 2300.0, (5, 6, 7))
     nd = {"Na": rng.uniform(0.0, 1e18, T.shape), "Ba": rng.uniform(0.0, 1e17, T.shape)}
     fast, _ = tables.absorber_fields(T, nd)
-    monkeypatch.setattr(tables, "resolve_backend", lambda backend: "numpy")
+    monkeypatch.setattr(saha_split, "resolve_backend", lambda backend: "numpy")
     ref, _ = tables.absorber_fields(T, nd)
     assert list(fast) == list(ref) and len(ref) >= 3
     for name in ref:
