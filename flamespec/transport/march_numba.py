@@ -122,7 +122,7 @@ def chunk_rays(n_channels: int) -> int:
 
 
 def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int, *, parallel: bool,
-             xyz: bool, kernels=None, chunk: int | None = None):
+             xyz: bool, kernels=None, chunk: int | None = None, keep_transmittance: bool = True):
     """Run the compiled walk (:func:`flamespec.transport.walk_numba.walk_kernel`) on prepared arrays.
 
     The rays go to the kernel in chunks of ``chunk`` rays (default :func:`chunk_rays`); between chunks a Ctrl-C
@@ -134,17 +134,19 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     misses), writing each ray's result at its own index -- again bit for bit the result of the given order.
 
     Returns ``(radiance, transmittance, extra)``: (N, nC), (N, nC) and (N, n_extra) (the stepper's record:
-    skipped length, or exit point and direction)."""
+    skipped length, or exit point and direction).  ``keep_transmittance=False``: a batched walk allocates no
+    transmittance (it returns 0 rows): fresh memory costs ~2.5-14 ms of system time per MB on this VM (first
+    touch of 168 MB in a new process: 2.3 s of system time at load 2.4), and 80 channels x 512^2 rays is 168 MB."""
     n = o.shape[0]
     nC = med[8].shape[2]
+    # samples in vectorised batches (walk_batch): parallel straight walks in XYZ, and with channels without
+    # extra extinction and with at most MAX_LANE_ABSORBERS absorbers; the serial walks (the path tracer's
+    # small batches) keep the generic kernel, so a cold start compiles no extra kernel
+    batched = parallel and (xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS))
     out_L = np.empty((n, nC))
-    out_T = np.empty((n, nC))
+    out_T = np.empty((n if keep_transmittance or not batched else 0, nC))
     out_x = np.zeros((n, n_extra))
     if n:
-        # samples in vectorised batches (walk_batch): parallel straight walks in XYZ, and with channels without
-        # extra extinction and with at most MAX_LANE_ABSORBERS absorbers; the serial walks (the path tracer's
-        # small batches) keep the generic kernel, so a cold start compiles no extra kernel
-        batched = parallel and (xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS))
         kern = walk_kernel(stepper, "xyz" if xyz else "channels", parallel, kernels, batched=batched)
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
@@ -231,7 +233,8 @@ def march_numba(medium: Medium, origins, directions, *, step_fraction: float = D
         step = _no_skip()
     op = operation_arguments(medium.n_channels, t_min=t_min)
     out_L, out_T, out_s = run_walk("straight", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 1,
-                                   parallel=True, xyz=medium.n_channels == 3, kernels=kernels)
+                                   parallel=True, xyz=medium.n_channels == 3, kernels=kernels,
+                                   keep_transmittance=return_transmittance)
     result = [out_L]
     if return_transmittance:
         result.append(out_T)

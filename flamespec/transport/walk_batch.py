@@ -213,10 +213,10 @@ def _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min):
 
 
 def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap,
-                   jj):
+                   jj, tt):
     """The rays ``order[rb ray_block : (rb + 1) ray_block]`` with the straight stepper and three channels, in
     batches of ``BATCH`` samples (the signature of :func:`flamespec.transport.walk_numba`'s block walk; the
-    thread's scratch arrays ``cc, wa, kap, jj`` are not used)."""
+    thread's scratch arrays ``cc, wa, kap, jj, tt`` are not used; ``out_T`` with 0 rows: no transmittance kept)."""
     n_rays = order.shape[0]
     lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb = med
     s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
@@ -258,13 +258,14 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
             L0, L1, L2, T0, T1, T2, is_open = _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min)
             active = more and is_open
         L = out_L[r]
-        Tc = out_T[r]
         L[0] = add_background(L0, T0, bg[0])
         L[1] = add_background(L1, T1, bg[1])
         L[2] = add_background(L2, T2, bg[2])
-        Tc[0] = T0
-        Tc[1] = T1
-        Tc[2] = T2
+        if out_T.shape[0] > 0:
+            Tc = out_T[r]
+            Tc[0] = T0
+            Tc[1] = T1
+            Tc[2] = T2
         _step_finish(st, r, out_x)
 
 
@@ -331,11 +332,12 @@ def _channel_lanes(buf, n, n_absorbers, ktab, etab, kb, wa, kap, jj, L, Tc, t_mi
 
 
 def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa,
-                        kap, jj):
+                        kap, jj, tt):
     """The rays ``order[rb ray_block : (rb + 1) ray_block]`` with the straight stepper and any number of channels
     (at most ``MAX_LANE_ABSORBERS`` absorbers, no extra extinction), in batches of ``BATCH`` samples: cell, T,
     table interval and weights in vectorised lane loops, then the generic walk's channel loops lane by lane
-    (one call per batch).  The signature of the generic block walk; ``cc`` is not used."""
+    (one call per batch).  The signature of the generic block walk; ``cc`` is not used; with ``out_T`` of 0 rows
+    (no transmittance kept) each ray's transmittance lives in the thread's scratch row ``tt``."""
     n_rays = order.shape[0]
     lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, kb = med
     s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
@@ -348,7 +350,7 @@ def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, o
     for q in range(rb * ray_block, min((rb + 1) * ray_block, n_rays)):
         r = order[q]
         L = out_L[r]
-        Tc = out_T[r]
+        Tc = out_T[r] if out_T.shape[0] > 0 else tt
         acc = _op_start(L, Tc)
         st, active = _step_start(r, o, d, t0, t1, u, ds, lo, inv_h,
                                  s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13)

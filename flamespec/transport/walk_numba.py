@@ -70,14 +70,15 @@ def _walk(o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T
     F = med[2]
     n_channels = out_L.shape[1]
     for rb in prange(n_blocks):
-        cc, wa, kap, jj = _scratch(F, n_channels)
+        cc, wa, kap, jj, tt = _scratch(F, n_channels)
         # rb is uint64 under prange and int64 in the serial variant: one int64 signature, so the block walk (the
         # costliest compile of a cold start) is compiled once for both
         _walk_block(np.int64(rb), o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc,
-                    wa, kap, jj)
+                    wa, kap, jj, tt)
 
 
-def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap, jj):
+def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, out_L, out_T, out_x, cc, wa, kap, jj,
+                tt):
     """The walk of the rays ``order[rb ray_block : (rb + 1) ray_block]``: the stepper's segments handed to the
     per-segment operation.
 
@@ -109,9 +110,10 @@ def _walk_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order, ou
 
 
 def _scratch(F, n_channels):
-    """Per-thread scratch: the 8 corners of each packed field, the absorber weights, kappa_c and j_c."""
+    """Per-thread scratch: the 8 corners of each packed field, the absorber weights, kappa_c, j_c and a ray's
+    transmittance (the batched walks' when the caller keeps none, ``out_T`` with 0 rows)."""
     nF = F.shape[3]
-    return np.empty((nF, 8)), np.empty(nF - 1), np.empty(n_channels), np.empty(n_channels)
+    return np.empty((nF, 8)), np.empty(nF - 1), np.empty(n_channels), np.empty(n_channels), np.empty(n_channels)
 
 
 def _lower_cell(px, py, pz, lo, inv_h, nx, ny, nz):

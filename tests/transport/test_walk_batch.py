@@ -175,3 +175,15 @@ def test_short_series_is_phi_to_rounding():
         assert abs(short(x) - exact) <= 3.4e-16
         (L, T), (Lr, Tr) = upd_s(0.2, 0.9, x, 1.3), upd(0.2, 0.9, x, 1.3)
         assert abs(L - Lr) <= 4e-16 * Lr and abs(T - Tr) <= 2.3e-16 * Tr
+
+
+@pytest.mark.parametrize("n_channels", [3, 16])
+def test_radiance_without_transmittance_is_the_same(n_channels):
+    """A march that keeps no transmittance (the batched walks' thread scratch row instead of the N x nC array)
+    returns the very radiance of one that keeps it."""
+    med = _medium(41, 2, "uniform_inv_T", n_channels=n_channels, kappa_scale=300.0)
+    o, d, u = _rays(42, n=2000)
+    L_only = nbm.march_numba(med, o, d, offsets=u, t_min_transmittance=1e-3)
+    L, T = nbm.march_numba(med, o, d, offsets=u, t_min_transmittance=1e-3, return_transmittance=True)
+    assert T.shape == L.shape and (T.max(axis=1) < 1e-3).sum() > 50
+    assert np.array_equal(L_only, L)
