@@ -19,11 +19,11 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-__all__ = ["interp_pair"]
+__all__ = ["interp_pair", "numpy_fallback"]
 
 
 @nb.njit(cache=True, nogil=True, fastmath=False)
-def _fallback(v, xp, fp, s, j):  # pragma: no cover - compiled
+def numpy_fallback(v, xp, fp, s, j):  # pragma: no cover - compiled
     """numpy's value where ``slope (x - xp[j]) + fp[j]`` is NaN: from the right node, else fp[j] if flat."""
     r = s[j] * (v - xp[j + 1]) + fp[j + 1]
     if r != r and fp[j] == fp[j + 1]:
@@ -72,9 +72,9 @@ def _interp_pair(x, xp, fp1, fp2, out1, out2):  # pragma: no cover - compiled (t
             out1[k] = s1[j] * d + fp1[j]
             out2[k] = s2[j] * d + fp2[j]
             if out1[k] != out1[k]:
-                out1[k] = _fallback(v, xp, fp1, s1, j)
+                out1[k] = numpy_fallback(v, xp, fp1, s1, j)
             if out2[k] != out2[k]:
-                out2[k] = _fallback(v, xp, fp2, s2, j)
+                out2[k] = numpy_fallback(v, xp, fp2, s2, j)
 
 
 def interp_pair(x, xp, fp1, fp2) -> tuple[np.ndarray, np.ndarray]:

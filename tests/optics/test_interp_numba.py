@@ -1,5 +1,5 @@
-"""The compiled partition-function interpolation of the Saha split is numpy.interp bit for bit (the medium's
-weights must not depend on whether numba is installed)."""
+"""The compiled partition-function interpolation is numpy.interp bit for bit (the compiled Saha split,
+optics.saha_numba, does the same arithmetic; its fields against the numpy path: test_saha_numba.py)."""
 
 import numpy as np
 import pytest
@@ -34,18 +34,3 @@ def test_interp_pair_on_irregular_nodes():
     a, b = interp_pair(x, xp, fp1, fp2)
     np.testing.assert_array_equal(a, np.interp(x, xp, fp1))
     np.testing.assert_array_equal(b, np.interp(x, xp, fp2))
-
-
-def test_saha_split_fields_do_not_depend_on_numba(monkeypatch):
-    import flamespec.optics.saha_split as saha_split
-    import flamespec.optics.tables as tables
-
-    rng = np.random.default_rng(3)
-    T = rng.uniform(300.0, 2300.0, (5, 6, 7))
-    nd = {"Na": rng.uniform(0.0, 1e18, T.shape), "Ba": rng.uniform(0.0, 1e17, T.shape)}
-    fast, _ = tables.absorber_fields(T, nd)
-    monkeypatch.setattr(saha_split, "resolve_backend", lambda backend: "numpy")
-    ref, _ = tables.absorber_fields(T, nd)
-    assert list(fast) == list(ref) and len(ref) >= 3
-    for name in ref:
-        np.testing.assert_array_equal(fast[name], ref[name])
