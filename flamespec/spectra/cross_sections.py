@@ -19,7 +19,7 @@ from flamespec.arrays import readonly
 from flamespec.backend import DEFAULT_BACKEND
 from flamespec.errors import ValidationError
 from flamespec.spectra.culling import cull_lines
-from flamespec.spectra.deposit import DEFAULT_WING_CUTOFF
+from flamespec.spectra.deposit import DEFAULT_WING_CUTOFF, deposit_per_line
 from flamespec.spectra.deposit_wavenumber import deposit_line_data
 from flamespec.spectra.grid import SpectralGrid
 from flamespec.spectra.linedata import LineData
@@ -153,12 +153,22 @@ def species_table(grid: SpectralGrid, species: Any, temperatures, pressure: floa
     S = np.broadcast_to(ld.strength, (T.size, L))
     ld = LineData(ld.wavelength, S, np.broadcast_to(ld.doppler_hwhm, S.shape),
                   np.broadcast_to(ld.lorentz_hwhm, S.shape), ld.profile_axis)
-    full = absorption_cross_section(grid, ld, profile, wing_cutoff=wing_cutoff, backend=backend)
+    # culled: every line deposited once into its own row, so the full spectrum, the culling's trials and the kept
+    # lines' spectrum are sums of rows, bit for bit the depositions they replace (deposit_per_line; None: deposit)
+    direct = ld.profile_axis == "wavelength" and getattr(grid, "axis", "wavelength") == "wavelength"
+    per = deposit_per_line(grid.edges, ld.wavelength, ld.strength, ld.doppler_hwhm, ld.lorentz_hwhm, profile,
+                           wing_cutoff, backend=backend) if cull_epsilon is not None and direct else None
+    full = per.sigma() if per is not None else \
+        absorption_cross_section(grid, ld, profile, wing_cutoff=wing_cutoff, backend=backend)
     if cull_epsilon is None:
         return SpeciesTable(name, T, full, grid, float(pressure), profile, float(wing_cutoff), L, L, None, 0.0)
+    positive = bool(np.all(ld.strength >= 0))            # the culling deposits |S|: the rows are S
     res = cull_lines(ld, grid, cull_epsilon, profile=profile, wing_cutoff=wing_cutoff, backend=backend,
-                     full=full if np.all(ld.strength >= 0) else None)
-    xs = absorption_cross_section(grid, _select(ld, res.keep), profile, wing_cutoff=wing_cutoff, backend=backend) \
-        if res.n_kept else np.zeros_like(full)
+                     full=full if positive else None, partial=per.sigma if per is not None and positive else None)
+    if per is not None:
+        xs = per.sigma(np.flatnonzero(res.keep))
+    else:
+        xs = absorption_cross_section(grid, _select(ld, res.keep), profile, wing_cutoff=wing_cutoff,
+                                      backend=backend) if res.n_kept else np.zeros_like(full)
     return SpeciesTable(name, T, xs, grid, float(pressure), profile, float(wing_cutoff), L, res.n_kept,
                         float(cull_epsilon), res.bound)

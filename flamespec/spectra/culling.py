@@ -60,7 +60,7 @@ def _peak_value(profile, dg, gl):
 
 def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *, profile: str = "voigt",
                wing_cutoff: float = DEFAULT_WING_CUTOFF, backend: str = DEFAULT_BACKEND,
-               full: np.ndarray | None = None) -> CullResult:
+               full: np.ndarray | None = None, partial=None) -> CullResult:
     """Leave out the lines that cannot change the binned spectrum by more than epsilon of its peak.
 
     Error measure (an L_inf bound relative to the peak, per temperature):
@@ -91,6 +91,9 @@ def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *
         As in :func:`absorption_cross_section`.
     full : ndarray, optional
         The full spectrum (nT, n_bins) if already computed (saves one deposition).
+    partial : callable, optional
+        ``partial(indices)`` -> the spectrum of those lines as :func:`flamespec.spectra.deposit.deposit` computes it
+        (bit for bit: :meth:`flamespec.spectra.deposit.LineDeposits.sigma`), instead of depositing each trial.
 
     Returns
     -------
@@ -118,6 +121,8 @@ def cull_lines(line_data_over_T: LineData, grid: SpectralGrid, epsilon: float, *
         reach &= np.where((W == 0).all(axis=0), inside, True)
     n_unreach = int(L - reach.sum())
     def spectrum(sel):
+        if partial is not None:
+            return partial(sel)
         # the profile symmetric in the line data's own variable (molecules: wavenumber), as the full spectrum
         if ld.profile_axis == "wavelength" and getattr(grid, "axis", "wavelength") == "wavelength":
             return deposit(edges, x0[sel], S[:, sel], dg[:, sel], gl[:, sel], profile, wing_cutoff, backend=backend)

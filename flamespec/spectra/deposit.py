@@ -21,7 +21,7 @@ from flamespec.backend import DEFAULT_BACKEND, resolve_backend
 from flamespec.errors import MissingDependencyError, ValidationError
 from flamespec.spectra import lineshape as _ls
 
-__all__ = ["PROFILES", "DEFAULT_WING_CUTOFF", "deposit"]
+__all__ = ["PROFILES", "DEFAULT_WING_CUTOFF", "deposit", "deposit_per_line", "LineDeposits"]
 
 #: Profile names accepted by :func:`deposit` and their codes in the compiled kernel.
 PROFILES = _ls.PROFILE_CODES
@@ -194,3 +194,42 @@ def deposit(edges, centers, strengths, doppler_hwhm, lorentz_hwhm, profile="voig
     if return_outside:
         return sigma, outside.reshape(lead + (L,))
     return sigma
+
+
+#: The largest per-line table (temperatures x lines x bins) :func:`deposit_per_line` keeps (32 MB).
+PER_LINE_MAX = 4_000_000
+
+
+class LineDeposits:
+    """Each line's deposit, kept, so that the spectrum of any subset of the lines is a sum
+    (:func:`deposit_per_line`)."""
+
+    def __init__(self, per_line, widths, outside):
+        self._per, self._widths, self.outside = per_line, widths, outside
+
+    def sigma(self, sel=None) -> np.ndarray:
+        """:func:`deposit` of the lines ``sel`` (indices, in their order; all lines by default), bit for bit."""
+        from flamespec.spectra import deposit_numba
+        sel = np.arange(self._per.shape[1]) if sel is None else np.asarray(sel, dtype=np.int64).reshape(-1)
+        return deposit_numba.ordered_sum(self._per, sel) / self._widths
+
+
+def deposit_per_line(edges, centers, strengths, doppler_hwhm, lorentz_hwhm, profile="voigt",
+                     wing_cutoff=DEFAULT_WING_CUTOFF, *, backend=DEFAULT_BACKEND) -> LineDeposits | None:
+    """The lines of :func:`deposit` (strengths (B, n_lines)) deposited once, each into its own row, so that
+    :meth:`LineDeposits.sigma` of any subset and order of them is ``deposit`` of that subset, bit for bit: the
+    compiled kernel deposits one temperature per thread, line after line from 0.0, and the sum adds the rows in the
+    same order (x + (0.0 + v) == x + v; a bin a line does not reach adds +0.0, and no sum is ever -0.0).  None
+    (call :func:`deposit`) without numba, with fewer temperatures than threads (the kernel then splits the lines
+    between threads: another order) or above :data:`PER_LINE_MAX` entries."""
+    if resolve_backend(backend) != "numba":
+        return None
+    import numba
+    edges, centers, S, dg, gl, cut, shape = _check_inputs(edges, centers, strengths, doppler_hwhm,
+                                                           lorentz_hwhm, profile, wing_cutoff)
+    if (len(shape) != 2 or shape[0] < numba.get_num_threads()
+            or shape[0] * shape[1] * (edges.size - 1) > PER_LINE_MAX):
+        return None
+    per, outside = _numba_kernel().per_line(edges, centers, S, dg, gl, PROFILES[profile], cut)
+    return LineDeposits(per, np.diff(edges), outside)
+

@@ -33,7 +33,8 @@ import numpy as np
 
 from flamespec.spectra import lineshape as _ls
 
-__all__ = ["compile_formulas", "build_kernel", "deposit_kernel", "faddeeva_re", "formula_fingerprint"]
+__all__ = ["compile_formulas", "build_kernel", "deposit_kernel", "faddeeva_re", "formula_fingerprint",
+           "ordered_sum"]
 
 #: lineshape globals that the compiled formulas take from numba's world instead of scipy's
 _NUMBA_PRIMITIVES = {"erfc": math.erfc}
@@ -179,6 +180,34 @@ def _kernel(edges, centers, S, dg, gl, code, cut, nt):
     return acc, outside
 
 
+def _kernel_lines(edges, centers, S, dg, gl, code, cut):
+    # each line's own S * bin mass, (B, L, n), as _kernel adds them (0.0 + v: the same numbers); B in parallel
+    B, L = S.shape
+    n = edges.size - 1
+    outside = np.zeros((B, L))
+    per = np.zeros((B, L, n))
+    for b in nb.prange(B):
+        qbuf = np.empty(n + 1)
+        obuf = np.empty(n + 1)
+        for i in range(L):
+            outside[b, i] = _one_line(edges, centers[i], S[b, i], dg[b, i], gl[b, i], code, cut,  # noqa: F821
+                                      per[b, i], qbuf, obuf)
+    return per, outside
+
+
+@nb.njit(cache=True, fastmath=False)
+def ordered_sum(per, sel):  # pragma: no cover - compiled (tested against deposit)
+    """``sum_j per[:, sel[j], :]`` added in the order of ``sel``, one line at a time from 0.0: the sums the kernel
+    forms when it deposits the lines ``sel`` in that order (one temperature per thread, B >= threads)."""
+    B, L, n = per.shape
+    acc = np.zeros((B, n))
+    for b in range(B):
+        for i in sel:
+            for k in range(n):
+                acc[b, k] += per[b, i, k]
+    return acc
+
+
 def _fingerprint():
     return _FINGERPRINT  # noqa: F821  (bound by build_kernel: the lineshape fingerprint at compile time)
 
@@ -205,20 +234,31 @@ def build_kernel(module=_ls, *, cache=False, parallel=True):
     g["_voigt_int"] = jit(_clone(_voigt_int, g))
     g["_one_line"] = jit(_clone(_one_line, g))
     kern = nb.njit(cache=cache, fastmath=False, parallel=parallel)(_clone(_kernel, g))
+    kern_lines = nb.njit(cache=cache, fastmath=False, parallel=parallel)(_clone(_kernel_lines, g))
     fp = jit(_clone(_fingerprint, g))
-    dispatchers = list(vars(F).values()) + [g["_tail_outer"], g["_voigt_int"], g["_one_line"], kern, fp]
+    dispatchers = list(vars(F).values()) + [g["_tail_outer"], g["_voigt_int"], g["_one_line"], kern, kern_lines, fp]
     state = {"checked": not cache}
 
-    def deposit_kernel(edges, centers, S, dg, gl, code, cut):
+    def check_cache():
         if not state["checked"]:
             if fp() != g["_FINGERPRINT"]:   # stale cache: compiled from an older lineshape.py
                 for d in dispatchers:
                     d.recompile()
             state["checked"] = True
+
+    def per_line(edges, centers, S, dg, gl, code, cut):
+        """(each line's S * bin mass (B, L, n), outside (B, L)): :func:`ordered_sum` of its lines ``sel`` is
+        the kernel's sum for those lines in that order, where B >= the number of threads."""
+        check_cache()
+        return kern_lines(_arr(edges), _arr(centers), _arr(S), _arr(dg), _arr(gl), int(code), float(cut))
+
+    def deposit_kernel(edges, centers, S, dg, gl, code, cut):
+        check_cache()
         return kern(_arr(edges), _arr(centers), _arr(S), _arr(dg), _arr(gl), int(code), float(cut),
                     int(nb.get_num_threads()))
 
     deposit_kernel.formulas = F
+    deposit_kernel.per_line = per_line
     return deposit_kernel
 
 
