@@ -316,7 +316,8 @@ def used_by(absorber_names: Iterable[str], reports=(), *, mode: str = "spectral"
     if scattering:
         keys += ["Henyey & Greenstein 1941"]
     if meshes:
-        keys += ["Moller & Trumbore 1997", "Veach & Guibas 1995", "Amanatides & Woo 1987"]
+        keys += ["Moller & Trumbore 1997", "Veach & Guibas 1995", "Amanatides & Woo 1987", "Shirley et al. 1996",
+                 "Hesterberg 1995", "Kay & Kajiya 1986"]
     if display:
         keys += ["Hunt 2004", "Naka & Rushton 1966", "IEC 61966-2-1", "Irawan et al. 2005", "Ferwerda et al. 1996"]
     return tuple(dict.fromkeys(keys))
