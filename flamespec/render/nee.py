@@ -91,6 +91,8 @@ LIGHT_RELATIVE = 1e-6
 PLANE_MIX = 0.2
 #: Oriented planes with their own light densities, at most (the largest by area, both sides).
 MAX_PLANES = 16
+#: At most this many density values (rows x bright voxels, 64 MB): a large bright box gets fewer planes (or none).
+MAX_DENSITY_VALUES = 2 ** 23
 #: Ring edges (in units of the flame's RMS radius ``sigma`` about its emission centroid) of the lateral distance of a
 #: point from the centroid's foot on its plane; ring b's densities use the distance ``RING_AT[b] sigma``.
 RING_EDGES = (1.0, 2.0, 4.0, 8.0, 16.0)
@@ -184,7 +186,8 @@ def mis_light(sampler, scene=None, relative: float = LIGHT_RELATIVE, planes: boo
         o = np.sum(n * v0[ok], axis=1)
         _, first, inv = np.unique(np.round(np.column_stack([n, o / (1e3 * tol)]), 6), axis=0, return_index=True,
                                   return_inverse=True)
-        top = np.argsort(-np.bincount(inv.ravel(), weights=area[ok]))[:MAX_PLANES // 2]
+        fit = (MAX_DENSITY_VALUES // p.size - 1) // (2 * len(RING_AT))
+        top = np.argsort(-np.bincount(inv.ravel(), weights=area[ok]))[:max(0, min(MAX_PLANES // 2, fit))]
         nn, oo = n[first[top]], o[first[top]]
         nrm, off = np.concatenate([nn, -nn]), np.concatenate([oo, -oo])
         for k in range(nrm.shape[0]):

@@ -182,3 +182,16 @@ def test_ray_box_span_backends_agree():
     assert hit.sum() > 100 and hit[:400].sum() > 5 and np.array_equal(hit, b1 > b0)
     np.testing.assert_allclose(b0[hit], a0[hit], rtol=1e-12)
     np.testing.assert_allclose(b1[hit], a1[hit], rtol=1e-12)
+
+
+def test_mis_light_plane_rows_fit_the_memory_cap(monkeypatch):
+    import flamespec.render.nee as nee
+
+    med = emitter_cube(1e-6)
+    scene = Scene([quad_mesh([-3, -3, -S / 2 - 0.02], [6, 0, 0], [0, 6, 0], albedo=0.5)], 3)
+    sampler = PathTracer(med, scene).sampler
+    assert nee.mis_light(sampler, scene).density.shape[0] == 1 + 2 * len(nee.RING_AT)
+    monkeypatch.setattr(nee, "MAX_DENSITY_VALUES", 6 ** 3 * 5)                      # room for the plain row only
+    light = nee.mis_light(sampler, scene)
+    assert light.density.shape[0] == 1 and light.normals.shape == (0, 3)
+    assert np.all(light.classes(np.zeros((3, 3)), np.tile([0.0, 0, 1], (3, 1))) == 0)
