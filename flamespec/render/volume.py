@@ -86,6 +86,16 @@ def _as_field(name: str, value, shape: tuple[int, ...] | None) -> np.ndarray:
     return a
 
 
+def _broadcast_number(value, shape):
+    """The one number of ``value`` as a 0-d float64 array when ``value`` is a grid-shaped array that is a single
+    number broadcast (every stride 0: another volume's uniform pressure or density), else None.  Such a field is
+    kept as a zero-stride view of it again instead of being copied out to the whole grid (62 MB at 256^3)."""
+    if (isinstance(value, np.ndarray) and value.shape == shape and value.size and value.dtype.kind in "fiu"
+            and not any(value.strides)):
+        return np.asarray(value.flat[0], dtype=np.float64)
+    return None
+
+
 def _check_finite(name: str, a: np.ndarray) -> None:
     bad = ~np.isfinite(a)
     if bad.any():
@@ -168,7 +178,8 @@ class Volume:
         shape = T.shape
         ranges = {"temperature": _check_range("temperature", T, 0.0, None, False, ">= 0 K")}
 
-        p = np.asarray(self.pressure, dtype=np.float64) if np.ndim(self.pressure) == 0 else None
+        p = np.asarray(self.pressure, dtype=np.float64) if np.ndim(self.pressure) == 0 else \
+            _broadcast_number(self.pressure, shape)
         if p is not None:
             p = np.broadcast_to(p, shape)          # a read-only zero-stride view
         else:
@@ -184,8 +195,9 @@ class Volume:
                     f"Volume field 'number_density': key {key!r} is not an element symbol or a formula of "
                     f"element symbols (e.g. 'Na', 'H2O', 'CO2'; 'CH*' for an excited state)")
             fname = f"number_density[{key!r}]"
-            if np.ndim(val) == 0:
-                a = np.broadcast_to(np.asarray(val, dtype=np.float64), shape)   # read-only view
+            v0 = np.asarray(val, dtype=np.float64) if np.ndim(val) == 0 else _broadcast_number(val, shape)
+            if v0 is not None:
+                a = np.broadcast_to(v0, shape)   # read-only view
             else:
                 a = _as_field(fname, val, shape)
             ranges[key] = _check_range(fname, a, 0.0, None, False, ">= 0 m^-3")

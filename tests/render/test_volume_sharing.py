@@ -107,3 +107,24 @@ def test_checked_ranges_are_the_fields_extremes():
     assert w.species == ("H2O", "CO2", "K")
     d = w.drop_empty()
     assert tuple(d.number_density) == ("H2O", "CO2", "K") and d.temperature_range == w.temperature_range
+
+
+def test_a_rebuilt_volume_keeps_uniform_fields_as_zero_stride_views():
+    """Rebuilding a Volume from another (seeding) keeps its uniform pressure and densities as broadcasts of their
+    one value, not copies out to the grid; a field that only partly broadcasts is copied as before."""
+    v = Volume(LO, HI, _frozen(np.full(SHAPE, 1500.0)), 101325.0, {"Na": 1e17})
+    assert not any(v.pressure.strides) and not any(v.number_density["Na"].strides)
+    w = Volume(v.bounds_min, v.bounds_max, v.temperature, v.pressure, dict(v.number_density), None)
+    for a, b in ((w.pressure, v.pressure), (w.number_density["Na"], v.number_density["Na"])):
+        assert not any(a.strides) and not a.flags.writeable
+        np.testing.assert_array_equal(a, b)
+    assert w.uniform_pressure == v.uniform_pressure
+    row = np.broadcast_to(np.linspace(1e5, 2e5, v.shape[2]), v.shape)       # varies along z: a real field
+    u = Volume(v.bounds_min, v.bounds_max, v.temperature, row, {"Na": np.broadcast_to(np.int64(3), v.shape)})
+    assert u.pressure.flags.c_contiguous and u.pressure.flags.owndata
+    np.testing.assert_array_equal(u.pressure, row)
+    assert u.number_density["Na"].dtype == np.float64 and float(u.number_density["Na"].max()) == 3.0
+    with pytest.raises(ValidationError, match="pressure"):
+        Volume(v.bounds_min, v.bounds_max, v.temperature, np.broadcast_to(np.float64(-1.0), v.shape), {})
+    with pytest.raises(ValidationError, match="shape"):
+        Volume(v.bounds_min, v.bounds_max, v.temperature, np.broadcast_to(1e5, (1, 1, 1)), {})
