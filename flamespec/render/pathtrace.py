@@ -240,7 +240,8 @@ class PathTracer:
     step_fraction : float
         March step of camera rays, fraction of the smallest voxel edge.
     shadow_step_fraction : float
-        March step of shadow and bounce rays.
+        March step of shadow and bounce rays (default 0.5: the lit-surface mean's midpoint-quadrature bias, O(ds^2),
+        is 0.6 % on the pool-fire floor against 2.5 % at 1 voxel; benchmarks/bench_shadow_step.py).
     backend : {"auto", "numpy", "numba"}
         Back end of every march: straight and bent camera rays, rays cut by a surface, shadow and bounce rays
         ("numpy": the reference implementations throughout).
@@ -261,7 +262,7 @@ class PathTracer:
     light_samples: int = 4
     bounces: int = 1
     step_fraction: float = DEFAULT_STEP_FRACTION
-    shadow_step_fraction: float = 1.0
+    shadow_step_fraction: float = 0.5
     backend: str = DEFAULT_BACKEND
     scatter_samples: int = 1
     estimator: str = "mis"
