@@ -49,7 +49,7 @@ from flamespec.render.nee import T_MIN, surface_radiance_mis, triangle_arrays
 from flamespec.render.nee_pdf import ray_box_span
 from flamespec.transport.scatter import march_interval
 
-__all__ = ["PatchLights", "build_patch_lights", "triangle_arrays", "PATCHES", "DEFENSIVE"]
+__all__ = ["PatchLights", "build_patch_lights", "with_patch_lights", "triangle_arrays", "PATCHES", "DEFENSIVE"]
 
 #: Patches over the whole scene (about equal area each).
 PATCHES = 32768
@@ -257,3 +257,15 @@ def build_patch_lights(tracer, *, patches: int = PATCHES, light_samples: int = 4
         return uniform
     prob = (1.0 - defensive) * wgt / wgt.sum() + defensive * area0 / area0.sum()
     return PatchLights(v0, e1, e2, n_sub, first, prob / prob.sum(), samples, depth)
+
+
+def with_patch_lights(tracer, *, seed: int = 0, depth: int | None = None):
+    """``tracer`` with the lit-scene default of the showcases: bright patches sampled at bounce origins of depth <
+    ``depth`` (None: min(bounces, 2)) and 1 light sample at bounce points (``indirect_light_samples``, unless set);
+    unchanged without geometry or bounces (:func:`build_patch_lights`, its pre-pass seeded by ``seed``)."""
+    depth = min(tracer.bounces, 2) if depth is None else int(depth)
+    if depth < 1 or tracer.bounces < 1 or not tracer.has_geometry:
+        return tracer
+    lights = build_patch_lights(tracer, seed=seed, depth=depth)
+    nLi = 1 if tracer.indirect_light_samples is None else tracer.indirect_light_samples
+    return _pre_pass_variant(tracer, patch_lights=lights, indirect_light_samples=nLi)

@@ -35,6 +35,7 @@ from flamespec.render.options import (
     estimate_render,
 )
 from flamespec.render.pathtrace import PathTracer
+from flamespec.render.patch_lights import with_patch_lights
 from flamespec.render.pixel_filter import pixel_sample_offsets
 from flamespec.render.scene import Scene as SceneFile
 from flamespec.render.showcase import SHOWCASES
@@ -169,6 +170,7 @@ def _path_trace(volume, medium, camera, opts: RenderOptions, meshes, background,
         if opts.scattering_coefficient_per_m > 0 else None
     tracer = PathTracer(medium, scene, refraction=refr, scattering=scat, background=background, bounces=opts.bounces,
                         step_fraction=opts.march.step_fraction, backend=opts.march.backend)
+    tracer = with_patch_lights(tracer, seed=opts.march.seed)          # the showcases' default (patch_lights.py)
     return tracer.render(camera, spp=opts.spp, seed=opts.march.seed, progress=progress, pixel_offsets=offsets)
 
 

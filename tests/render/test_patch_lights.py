@@ -8,7 +8,7 @@ import numpy as np
 from emitter_cube import J, S, emitter_cube
 
 from flamespec.render.geometry import Scene, box_mesh, quad_mesh
-from flamespec.render.patch_lights import build_patch_lights
+from flamespec.render.patch_lights import build_patch_lights, with_patch_lights
 from flamespec.render.pathtrace import PathTracer
 from flamespec.transport.grid import GridSpec
 from flamespec.transport.medium import Medium, MediumTables
@@ -109,3 +109,24 @@ def test_patch_lights_closed_room_conserves_energy():
     mean, err = flux.mean(axis=0), flux.std(axis=0) / np.sqrt(n)
     assert np.all(np.abs(mean - expected) < 4 * err), (mean / expected, err / expected)
     assert np.all(err / expected < 0.05)
+
+
+def test_with_patch_lights_is_the_showcase_default_and_unbiased():
+    """Scene-file renders (pipeline) get the showcases' default: patches at bounce origins of depth < min(bounces, 2),
+    1 light sample at bounce points; nothing without geometry or bounces; the mean of plain MIS within 4 sigma."""
+    med = emitter_cube(30.0)
+    assert with_patch_lights(PathTracer(med)).patch_lights is None
+    assert with_patch_lights(PathTracer(med, _scene(), bounces=0)).patch_lights is None
+    assert with_patch_lights(PathTracer(med, _scene(), bounces=3)).patch_lights.depth == 2
+    base = PathTracer(med, _scene(), light_samples=8, bounces=1)
+    pt = with_patch_lights(base, seed=2)
+    assert pt.patch_lights.depth == 1 and pt.indirect_light_samples == 1 and base.patch_lights is None
+    z = -S / 2 - 0.02
+    pts = np.array([[0.2, -0.1, z], [0.1, 0.15 - 1e-9, 0.2]])
+    nrm = np.array([[0, 0, 1.0], [0, -1.0, 0]])
+    alb = np.full((2, 3), 0.6)
+    st = []
+    for t in (pt, base):
+        L = np.stack([t.surface_radiance(pts, nrm, alb, np.random.default_rng([k, 29])) for k in range(16)])
+        st.append((L.mean(axis=0), L.std(axis=0, ddof=1) / np.sqrt(L.shape[0])))
+    assert np.all(np.abs(st[0][0] - st[1][0]) <= 4 * np.hypot(st[0][1], st[1][1])), st[0][0] / st[1][0]
