@@ -39,7 +39,8 @@ from flamespec.transport.interp import (axis_cell, mix, table_interval, table_in
 from flamespec.transport.kernels import Spec
 from flamespec.transport.rte import add_background, segment_accumulate, thin_parts, thin_series
 
-__all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "stack_array"]
+__all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
+           "stack_array"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -150,25 +151,34 @@ def _lanes_absorber(buf, a, F, ktab, etab):
         buf[9, j] = mix(buf[9, j], w, etab[a, it, 2], etab[a, it + 1, 2], ft)
 
 
-def _lane_exact(buf, j, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab):
-    """Lane ``j`` again with the table interval of :func:`flamespec.transport.interp.table_interval` (a lane
-    whose O(1) guess was not verified: a general temperature grid, or a guess off by more than one node)."""
+def _lane_exact(px, py, pz, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab):
+    """kappa_c and j_c of the three channels at a lane's midpoint with the table interval of
+    :func:`flamespec.transport.interp.table_interval` (a lane whose O(1) guess was not verified: a general
+    temperature grid, or a guess off by more than one node).  Compiled on its own (:data:`lane_exact`)."""
     nx, ny, nz, nF = F.shape
-    i0, j0, k0, fx, fy, fz = _lane_cell(buf, j, lo, inv_h, nx, ny, nz)
+    ix, fx = axis_cell(voxel_coordinate(px, lo[0], inv_h[0]), nx)
+    iy, fy = axis_cell(voxel_coordinate(py, lo[1], inv_h[1]), ny)
+    iz, fz = axis_cell(voxel_coordinate(pz, lo[2], inv_h[2]), nz)
+    i0, j0, k0 = int(ix), int(iy), int(iz)
     i1 = upper_node(i0, nx)
     j1 = upper_node(j0, ny)
     k1 = upper_node(k0, nz)
     it, ft = table_interval(tg, tdi, tkind, torig, tinv, _corner(F, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz))
-    for c in range(3):
-        kc = 0.0
-        ec = 0.0
-        for a in range(nF - 1):
-            w = _corner(F, a + 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-            kc = mix(kc, w, ktab[a, it, c], ktab[a, it + 1, c], ft)
-            ec = mix(ec, w, etab[a, it, c], etab[a, it + 1, c], ft)
-        buf[4 + c, j] = kc
-        buf[7 + c, j] = ec
-    _lane_series(buf, j)
+    k_0 = k_1 = k_2 = e_0 = e_1 = e_2 = 0.0
+    for a in range(nF - 1):
+        w = _corner(F, a + 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+        k_0 = mix(k_0, w, ktab[a, it, 0], ktab[a, it + 1, 0], ft)
+        k_1 = mix(k_1, w, ktab[a, it, 1], ktab[a, it + 1, 1], ft)
+        k_2 = mix(k_2, w, ktab[a, it, 2], ktab[a, it + 1, 2], ft)
+        e_0 = mix(e_0, w, etab[a, it, 0], etab[a, it + 1, 0], ft)
+        e_1 = mix(e_1, w, etab[a, it, 1], etab[a, it + 1, 1], ft)
+        e_2 = mix(e_2, w, etab[a, it, 2], etab[a, it + 1, 2], ft)
+    return k_0, k_1, k_2, e_0, e_1, e_2
+
+
+#: The rare lane of :func:`_lane_exact` as a function of its own (not inlined: the batched walk's compile is
+#: shorter; it never runs on a uniform temperature grid, the default).
+lane_exact = Spec(_lane_exact, inline="never", nogil=True, fastmath=False, error_model="numpy", _nrt=False)
 
 
 def _lane_series(buf, j):
@@ -254,7 +264,9 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
             _lanes_series(buf)
             for j in range(n):
                 if buf[19, j] == 0.0:
-                    _lane_exact(buf, j, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab)
+                    buf[4, j], buf[5, j], buf[6, j], buf[7, j], buf[8, j], buf[9, j] = lane_exact(
+                        buf[0, j], buf[1, j], buf[2, j], lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab)
+                    _lane_series(buf, j)
             L0, L1, L2, T0, T1, T2, is_open = _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min)
             active = more and is_open
         L = out_L[r]
