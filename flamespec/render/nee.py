@@ -38,7 +38,7 @@ from flamespec.transport.medium import coefficients_at
 from flamespec.transport.phase import orthonormal_basis
 from flamespec.transport.scatter import march_interval
 
-__all__ = ["cosine_directions", "surface_radiance_mis", "light_density", "active_box", "MisLight", "mis_light",
+__all__ = ["THIN_VOXEL_TAU", "optical_depth_per_voxel", "shadow_step_fraction", "cosine_directions", "surface_radiance_mis", "light_density", "active_box", "MisLight", "mis_light",
            "triangle_arrays", "T_MIN", "ACTIVE_RELATIVE", "LIGHT_RELATIVE", "PLANE_MIX"]
 
 #: Secondary rays are marched only through the box of voxels whose absorption or emission exceeds this fraction of
@@ -50,6 +50,37 @@ ACTIVE_RELATIVE = 1e-4
 #: Secondary rays stop once the transmittance is below this (inside a sooty core): what lies behind changes their
 #: radiance by at most T_MIN times the largest source function, and their transmittance by at most T_MIN.
 T_MIN = 1e-3
+
+
+#: Optical depth per voxel (an upper bound over the medium) at or below which shadow and bounce rays march 1 voxel
+#: steps; above it 1/2 voxel (benchmarks/results/showcase.md, "Shadow step": the brick wall's candle, bound 0.007,
+#: is within 0.01 % at every step from 2 voxels down; the pool fire, bound 0.98, is 2.5 % high at 1 voxel, 0.6 % at 1/2).
+THIN_VOXEL_TAU = 0.1
+
+
+def optical_depth_per_voxel(medium, extinction=None) -> float:
+    """Upper bound of the optical depth across one voxel (smallest edge) anywhere in ``medium``, any channel [-].
+
+    sum_a max_x w_a(x) max_{T, c} kappa_a(T, c) x min(dx), plus the largest scattering coefficient of ``extinction``
+    (a :class:`~flamespec.transport.scatter.ScatteringSpec`) times its largest spatial weight.
+    """
+    W, km = medium.weights, medium.tables.kappa_node_max
+    tau = sum(float(W[a].max()) * float(km[a].max()) for a in range(W.shape[0]) if W[a].size)
+    if extinction is not None:
+        wmax = 1.0 if extinction.weight is None else float(np.max(extinction.weight))
+        tau += float(np.max(extinction.sigma_s)) * wmax
+    return tau * float(np.min(medium.grid.spacing))
+
+
+def shadow_step_fraction(medium, extinction=None) -> float:
+    """The default march step of shadow and bounce rays [fraction of the smallest voxel edge]: 1 where the medium is
+    thin per voxel (:data:`THIN_VOXEL_TAU`), else 1/2 (the camera march's step).
+
+    The secondary march is a jittered midpoint rule whose estimate of exp(-tau) is biased high (exp is convex), by
+    O(ds^2) and growing with the optical depth per step; a uniform medium has no bias at any step
+    (tests/render/test_shadow_step.py).
+    """
+    return 1.0 if optical_depth_per_voxel(medium, extinction) <= THIN_VOXEL_TAU else 0.5
 
 
 def cosine_directions(normals, u1, u2):

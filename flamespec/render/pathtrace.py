@@ -50,7 +50,7 @@ import numpy as np
 from flamespec.backend import DEFAULT_BACKEND, check_backend
 from flamespec.errors import ValidationError
 from flamespec.render.geometry import Scene
-from flamespec.render.nee import active_box, light_density, mis_light, surface_radiance_mis
+from flamespec.render.nee import active_box, light_density, mis_light, shadow_step_fraction, surface_radiance_mis
 from flamespec.render.qmc import PassSequence
 from flamespec.transport.march import march
 from flamespec.transport.march_numpy import resolve_background, step_length
@@ -239,9 +239,10 @@ class PathTracer:
         Indirect diffuse bounces (0 = direct light only).
     step_fraction : float
         March step of camera rays, fraction of the smallest voxel edge.
-    shadow_step_fraction : float
-        March step of shadow and bounce rays (default 0.5: the lit-surface mean's midpoint-quadrature bias, O(ds^2),
-        is 0.6 % on the pool-fire floor against 2.5 % at 1 voxel; benchmarks/bench_shadow_step.py).
+    shadow_step_fraction : float, optional
+        March step of shadow and bounce rays (None: :func:`~flamespec.render.nee.shadow_step_fraction`, 1/2 voxel, or
+        1 where the medium is thin per voxel; the lit-surface mean's midpoint-quadrature bias, O(ds^2), is 0.6 % on
+        the pool-fire floor at 1/2 against 2.5 % at 1 voxel, <= 0.01 % on the brick wall; bench_shadow_step.py).
     backend : {"auto", "numpy", "numba"}
         Back end of every march: straight and bent camera rays, rays cut by a surface, shadow and bounce rays
         ("numpy": the reference implementations throughout).
@@ -262,7 +263,7 @@ class PathTracer:
     light_samples: int = 4
     bounces: int = 1
     step_fraction: float = DEFAULT_STEP_FRACTION
-    shadow_step_fraction: float = 0.5
+    shadow_step_fraction: float | None = None
     backend: str = DEFAULT_BACKEND
     scatter_samples: int = 1
     estimator: str = "mis"
@@ -292,13 +293,14 @@ class PathTracer:
             raise ValidationError(f"unknown estimator {self.estimator!r}; expected one of {', '.join(ESTIMATORS)}")
 
         object.__setattr__(self, "_ds", step_length(self.medium, self.step_fraction))
-        object.__setattr__(self, "_ds_shadow", step_length(self.medium, self.shadow_step_fraction))
         object.__setattr__(self, "_sampler", None)
 
         check_backend(self.backend)
         # the scattering spec itself is the extra extinction (compiled by the numba interval marcher)
         ext = self.scattering if self.scattering is not None and self.scattering.active else None
         object.__setattr__(self, "_ext", ext)
+        f = shadow_step_fraction(self.medium, ext) if self.shadow_step_fraction is None else self.shadow_step_fraction
+        object.__setattr__(self, "_ds_shadow", step_length(self.medium, f))
         scale = np.linalg.norm(self.medium.grid.extent)
         if self.scene is not None and self.scene.meshes:
             b = self.scene.bounds

@@ -77,3 +77,18 @@ def test_hot_corner_bias_shrinks_with_the_step():
     bias = {f: abs(L[f][..., 1].sum(axis=1).mean() / ref.mean() - 1) for f in (2.0, 1.0, 0.5)}
     assert bias[2.0] > 2 * bias[1.0] > 4 * bias[0.5], bias
     assert bias[0.5] < 2e-3, bias
+
+
+def test_default_step_follows_the_optical_depth_per_voxel():
+    from flamespec.render.nee import THIN_VOXEL_TAU, optical_depth_per_voxel
+    from flamespec.transport.scatter import ScatteringSpec
+
+    thick = _uniform_cube()                                   # kappa dx = 1/8 > THIN_VOXEL_TAU: 1/2 voxel
+    assert optical_depth_per_voxel(thick) == np.float64(KAPPA * S / 8)
+    assert PathTracer(thick).shadow_step == 0.5 * S / 8
+    thin = dataclasses.replace(thick, weights=np.full((1, 8, 8, 8), 0.5 * THIN_VOXEL_TAU * 8))
+    assert PathTracer(thin).shadow_step == S / 8                 # tau per voxel 0.05: whole-voxel steps
+    # scattering is extinction too: it pushes the thin medium back to half-voxel steps
+    sc = ScatteringSpec(np.full(3, 2 * THIN_VOXEL_TAU * 8 / S))
+    assert PathTracer(thin, scattering=sc).shadow_step == 0.5 * S / 8
+    assert PathTracer(thin, shadow_step_fraction=0.25).shadow_step == 0.25 * S / 8   # a stated step is kept
