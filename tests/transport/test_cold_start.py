@@ -9,7 +9,7 @@ pytest.importorskip("numba")
 from flamespec.render import pipeline  # noqa: E402
 from flamespec.render.flames import pool_fire  # noqa: E402
 from flamespec.render.options import RenderOptions  # noqa: E402
-from flamespec.transport import march, march_numba  # noqa: E402
+from flamespec.transport import march, march_numba, walk_numba  # noqa: E402
 from flamespec.transport.compile_kernels import compile_all  # noqa: E402
 
 
@@ -17,6 +17,9 @@ def test_kernels_are_ready_after_compile_all():
     seconds = compile_all(log=lambda *a: None)
     assert len(seconds) == 8 and all(np.isfinite(list(seconds.values())))
     assert march_numba.kernels_ready(3) and march_numba.kernels_ready(12)
+    # the bent kernels a render calls (its camera rays are marched in parallel) are among them
+    assert walk_numba.walk_kernel("bent", "xyz", True).signatures
+    assert walk_numba.walk_kernel("bent", "channels", True).signatures
     assert not march.kernels_need_compiling(3) and not march.kernels_need_compiling(3, backend="numpy")
 
 
