@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from flamespec.render.geometry import Scene, box_mesh
 from flamespec.transport.grid import GridSpec
 from flamespec.transport.medium import Medium, MediumTables
 
@@ -19,3 +20,26 @@ def emitter_cube(kappa, shape=(6, 6, 6)):
     T = np.full(shape, 300.0)
     T[3:, 3:, 2:] = 2000.0
     return Medium(grid, T, np.ones(shape), tables)
+
+
+def closed_room(albedo=0.5, shape=(4, 4, 4)):
+    """A uniform, nearly transparent emitting cube of side S (power P = 4 pi J S^3) in a closed 2 m box of ``albedo``.
+
+    Returns ``(medium, scene, expected)``: the flux the walls return with two bounces, a P (1 + a + a^2) per channel.
+    """
+    grid = GridSpec([-S / 2] * 3, [S / 2] * 3, shape)
+    tables = MediumTables([250.0, 2500.0], np.full((1, 2, 3), 1e-6), np.tile(J, (1, 2, 1)), ("x",), channel_kind="xyz")
+    med = Medium(grid, np.full(shape, 1000.0), np.ones(shape), tables)
+    scene = Scene([box_mesh([2.0, 2.0, 2.0], albedo=albedo)], 3)
+    return med, scene, albedo * 4 * np.pi * J * S ** 3 * sum(albedo ** k for k in range(3))
+
+
+def assert_room_flux(tracer, scene, expected, n=20000, seed=3):
+    """The walls' returned flux (area x pi x mean outgoing radiance at n uniform wall points) equals ``expected``
+    within 4 standard errors, and the standard error is below 5 %."""
+    rng = np.random.default_rng(seed)
+    p, nrm, alb = scene.sample_points(n, rng)
+    flux = scene.total_area * np.pi * tracer.surface_radiance(p, -nrm, alb, rng)
+    mean, err = flux.mean(axis=0), flux.std(axis=0) / np.sqrt(n)
+    assert np.all(np.abs(mean - expected) < 4 * err), (mean / expected, err / expected)
+    assert np.all(err / expected < 0.05)

@@ -12,14 +12,12 @@ import numpy as np
 import pytest
 
 from flamespec.errors import ValidationError
-from emitter_cube import J, S, emitter_cube
+from emitter_cube import S, assert_room_flux, closed_room, emitter_cube
 
 from flamespec.render.camera import PinholeCamera
-from flamespec.render.geometry import Scene, box_mesh, quad_mesh
+from flamespec.render.geometry import Scene, quad_mesh
 from flamespec.render.guiding import build_guide, train_guide
 from flamespec.render.pathtrace import PathTracer
-from flamespec.transport.grid import GridSpec
-from flamespec.transport.medium import Medium, MediumTables
 
 
 
@@ -95,23 +93,11 @@ def test_guided_mis_agrees_with_point_estimator():
 
 def test_guided_closed_room_conserves_energy():
     """Emitter in a closed room of albedo a, two bounces, guided: the walls return a P (1 + a + a^2)."""
-    grid = GridSpec([-S / 2] * 3, [S / 2] * 3, (4, 4, 4))
-    tables = MediumTables([250.0, 2500.0], np.full((1, 2, 3), 1e-6), np.tile(J, (1, 2, 1)), ("x",), channel_kind="xyz")
-    med = Medium(grid, np.full((4, 4, 4), 1000.0), np.ones((4, 4, 4)), tables)      # uniform: P = 4 pi J S^3
-    a = 0.5
-    room = box_mesh([2.0, 2.0, 2.0], albedo=a)
-    sc = Scene([room], 3)
+    med, sc, expected = closed_room()
     base = PathTracer(med, sc, light_samples=2, bounces=2)
     cam = PinholeCamera((0.0, -0.9, 0.3), (0.0, 0.0, 0.0), (0, 0, 1), 100.0, 40, 30)
     pt = dataclasses.replace(base, guide=train_guide(base, cam, seed=1, scale=1, cells=(2, 2, 2), levels=2))
-    rng = np.random.default_rng(3)
-    n = 20000
-    p, nrm, alb = sc.sample_points(n, rng)
-    flux = sc.total_area * np.pi * pt.surface_radiance(p, -nrm, alb, rng)
-    expected = a * 4 * np.pi * J * S ** 3 * sum(a ** k for k in range(3))
-    mean, err = flux.mean(axis=0), flux.std(axis=0) / np.sqrt(n)
-    assert np.all(np.abs(mean - expected) < 4 * err), (mean / expected, err / expected)
-    assert np.all(err / expected < 0.05)
+    assert_room_flux(pt, sc, expected)
 
 
 def test_showcase_guided_tracer_has_a_learned_guide():

@@ -5,13 +5,11 @@ conserves energy in a closed room."""
 import dataclasses
 
 import numpy as np
-from emitter_cube import J, S, emitter_cube
+from emitter_cube import S, assert_room_flux, closed_room, emitter_cube
 
-from flamespec.render.geometry import Scene, box_mesh, quad_mesh
+from flamespec.render.geometry import Scene, quad_mesh
 from flamespec.render.patch_lights import build_patch_lights, with_patch_lights
 from flamespec.render.pathtrace import PathTracer
-from flamespec.transport.grid import GridSpec
-from flamespec.transport.medium import Medium, MediumTables
 
 
 def _scene():
@@ -94,21 +92,10 @@ def test_patch_mis_agrees_with_plain_estimators():
 
 def test_patch_lights_closed_room_conserves_energy():
     """Emitter in a closed room of albedo a, two bounces, patch samples at the first: the walls return a P (1 + a + a^2)."""
-    grid = GridSpec([-S / 2] * 3, [S / 2] * 3, (4, 4, 4))
-    tables = MediumTables([250.0, 2500.0], np.full((1, 2, 3), 1e-6), np.tile(J, (1, 2, 1)), ("x",), channel_kind="xyz")
-    med = Medium(grid, np.full((4, 4, 4), 1000.0), np.ones((4, 4, 4)), tables)      # uniform: P = 4 pi J S^3
-    a = 0.5
-    sc = Scene([box_mesh([2.0, 2.0, 2.0], albedo=a)], 3)
+    med, sc, expected = closed_room()
     base = PathTracer(med, sc, light_samples=2, bounces=2)
     pt = dataclasses.replace(base, patch_lights=build_patch_lights(base, patches=600, seed=2))
-    rng = np.random.default_rng(3)
-    n = 20000
-    p, nrm, alb = sc.sample_points(n, rng)
-    flux = sc.total_area * np.pi * pt.surface_radiance(p, -nrm, alb, rng)
-    expected = a * 4 * np.pi * J * S ** 3 * sum(a ** k for k in range(3))
-    mean, err = flux.mean(axis=0), flux.std(axis=0) / np.sqrt(n)
-    assert np.all(np.abs(mean - expected) < 4 * err), (mean / expected, err / expected)
-    assert np.all(err / expected < 0.05)
+    assert_room_flux(pt, sc, expected)
 
 
 def test_with_patch_lights_is_the_showcase_default_and_unbiased():
