@@ -5,9 +5,9 @@ the machine is busy); numba then caches them on disk (``cache=True`` on every ke
 of the kernel sources, :data:`flamespec.transport.kernels.SOURCE_TAG`), so later processes load them in about a
 second.  Running this once after installing moves that wait out of the first render: it marches a few rays
 through a tiny medium with every kernel variant a render uses (straight rays in XYZ and spectral mode, in
-parallel; the serial interval marcher of shadow and scattering rays; bent rays, in parallel as a render marches
-them: a render's camera rays are at least ``PARALLEL_MIN_RAYS``, so the serial bent kernel a 4-ray march would
-compile is one no render calls).
+parallel; the serial interval marcher of shadow and scattering rays; bent rays).  A walk's kernel serves both
+its serial and its parallel runs (the parallel ones run it in threads, :func:`flamespec.transport.march_numba.run_walk`),
+so marching 4 rays compiles what a render of many rays calls.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import time
 import numpy as np
 
 from flamespec.transport.grid import GridSpec
-from flamespec.transport.march_numba import PARALLEL_MIN_RAYS, march_interval_numba, march_numba
+from flamespec.transport.march_numba import march_interval_numba, march_numba
 from flamespec.transport.medium import Medium, MediumTables
 from flamespec.transport.refractive import march_refractive, refractive_field
 
@@ -35,7 +35,6 @@ def compile_all(log=print) -> dict:
     """Compile or load each kernel variant; returns the seconds each took (``log`` reports them)."""
     o = np.array([[0.0, 0.0, -0.05]] * 4)
     d = np.array([[0.0, 0.0, 1.0]] * 4)
-    o_many, d_many = np.repeat(o[:1], PARALLEL_MIN_RAYS, axis=0), np.repeat(d[:1], PARALLEL_MIN_RAYS, axis=0)
     seconds = {}
     for n_channels, mode in ((3, "xyz"), (12, "spectral")):
         med = _tiny_medium(n_channels).with_majorant(2)
@@ -44,7 +43,7 @@ def compile_all(log=print) -> dict:
                  "interval, transmittance": lambda: march_interval_numba(med, o, d, ds=0.005, emission=False,
                                                                          parallel=False),
                  "bent": lambda: march_refractive(med, refractive_field(np.full(med.grid.shape, 1.0003), med.grid),
-                                                  o_many, d_many, backend="numba")}
+                                                  o, d, backend="numba")}
         for name, run in steps.items():
             t = time.perf_counter()
             run()

@@ -62,7 +62,6 @@ Empty-space skipping (``skip_empty=True``)
 
 from __future__ import annotations
 
-import contextlib
 import threading
 
 import numba
@@ -74,7 +73,7 @@ from flamespec.transport.majorant import COARSEN, build_majorant, coarsen_max
 from flamespec.transport.march_numpy import prepare_march, resolve_background
 from flamespec.transport.medium import Medium, source_function_bound
 from flamespec.transport.options import DEFAULT_STEP_FRACTION
-from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, interleave_blocks, locality_order
+from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, locality_order
 from flamespec.transport.walk_numba import MAX_LANE_ABSORBERS, VECTOR_MIN_CHANNELS, walk_kernel
 
 __all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_bound", "termination_error_bound",
@@ -84,6 +83,8 @@ __all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_b
 DEFAULT_T_MIN = 1e-6
 #: Rays per work item of the parallel loop (neighbouring rays share voxels: cache locality).
 RAY_BLOCK = 32
+#: Rays per kernel call of a thread of a parallel walk (:func:`run_walk`): 32 blocks.
+THREAD_RAYS = 32 * RAY_BLOCK
 #: Work per kernel call of :func:`run_walk`, in rays of 8 channels (see :func:`chunk_rays`).
 CHUNK_WORK = 2 ** 16
 #: Below this many rays the interval marcher runs serially (thread start-up costs more than it saves).
@@ -147,22 +148,60 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     out_T = np.empty((n if keep_transmittance or not batched else 0, nC))
     out_x = np.zeros((n, n_extra))
     if n:
-        kern = walk_kernel(stepper, "xyz" if xyz else "channels", parallel, kernels, batched=batched)
+        # one compiled kernel for serial and parallel walks: a parallel walk runs it (nogil) in threads
+        kern = walk_kernel(stepper, "xyz" if xyz else "channels", False, kernels, batched=batched)
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
         size = chunk_rays(nC) if chunk is None else max(1, int(chunk))
         if n >= LOCALITY_MIN_RAYS:
             order = locality_order(rays[0], rays[1], rays[2], rays[3], med[0], med[1], med[2].shape[:3])
-            if parallel:
-                order = interleave_blocks(order, RAY_BLOCK, numba.get_num_threads())
         else:
             order = np.arange(n, dtype=np.int64)
-        with deferred_interrupt() as stop, (numba.parallel_chunksize(1) if parallel else contextlib.nullcontext()):
-            # parallel: blocks of RAY_BLOCK rays handed out dynamically (load balance)
-            for s in range(0, n, size):
-                kern(*rays, float(ds), bg, med, step, op, RAY_BLOCK, order[s:s + size], out_L, out_T, out_x)
-                stop.check()
+        with deferred_interrupt() as stop:
+            if parallel:
+                _walk_threads(kern, (*rays, float(ds), bg, med, step, op, RAY_BLOCK), order, (out_L, out_T, out_x),
+                              stop)
+            else:
+                for s in range(0, n, size):
+                    kern(*rays, float(ds), bg, med, step, op, RAY_BLOCK, order[s:s + size], out_L, out_T, out_x)
+                    stop.check()
     return out_L, out_T, out_x
+
+
+def _walk_threads(kern, head, order, tail, stop):
+    """``kern(*head, order[s : s + share], *tail)`` for consecutive shares of ``order`` (``THREAD_RAYS``, fewer for
+    small walks: at least 4 shares per thread), handed out in turn
+    to ``numba.get_num_threads()`` threads (dynamic load balance; the kernel is ``nogil``).  One kernel serves the
+    serial and the parallel walks, so a cold start compiles no parallel (parfor) variant: numba re-optimises a
+    parfor kernel's callees in its own module (measured: 7.7 -> 5.9 s CPU for the XYZ straight kernel, march time
+    unchanged).  After a SIGINT (``stop``) no thread takes another share; it is raised here."""
+    lock = threading.Lock()
+    nxt = [0]
+    errors = []
+    n = order.shape[0]
+    n_threads = max(1, numba.get_num_threads())
+    share = max(RAY_BLOCK, min(THREAD_RAYS, n // (4 * n_threads) // RAY_BLOCK * RAY_BLOCK))   # >= 4 per thread
+
+    def work():
+        try:
+            while not stop.pending:
+                with lock:
+                    s = nxt[0]
+                    nxt[0] = s + share
+                if s >= n:
+                    return
+                kern(*head, order[s:s + share], *tail)
+        except BaseException as e:  # noqa: BLE001 -- re-raised in the caller's thread
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, daemon=True) for _ in range(n_threads)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    if errors:
+        raise errors[0]
+    stop.check()
 
 
 def kernels_ready(n_channels: int) -> bool:
@@ -170,7 +209,7 @@ def kernels_ready(n_channels: int) -> bool:
     numba's disk cache with a current source stamp (then a first render loads it in about a second instead of
     compiling it, ~20 s on an idle 2-core machine).  A heuristic for the "compiling kernels, once" notice: it
     looks at numba's cache index, not at the exact argument types."""
-    kern = walk_kernel("straight", "xyz" if n_channels == 3 else "channels", True)
+    kern = walk_kernel("straight", "xyz" if n_channels == 3 else "channels", False)
     if kern.signatures:
         return True
     try:

@@ -17,9 +17,9 @@ def test_kernels_are_ready_after_compile_all():
     seconds = compile_all(log=lambda *a: None)
     assert len(seconds) == 8 and all(np.isfinite(list(seconds.values())))
     assert march_numba.kernels_ready(3) and march_numba.kernels_ready(12)
-    # the bent kernels a render calls (its camera rays are marched in parallel) are among them
-    assert walk_numba.walk_kernel("bent", "xyz", True).signatures
-    assert walk_numba.walk_kernel("bent", "channels", True).signatures
+    # the bent kernels a render calls are among them (one kernel serves serial and parallel walks)
+    assert walk_numba.walk_kernel("bent", "xyz", False).signatures
+    assert walk_numba.walk_kernel("bent", "channels", False).signatures
     assert not march.kernels_need_compiling(3) and not march.kernels_need_compiling(3, backend="numpy")
 
 
