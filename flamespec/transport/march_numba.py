@@ -6,7 +6,7 @@ formulas: the one traversal (:mod:`flamespec.transport.walk_numba`, the compiled
 very function objects of :mod:`~flamespec.transport.rte`, :mod:`~flamespec.transport.interp`,
 :mod:`~flamespec.transport.grid`, :mod:`~flamespec.transport.verlet` and :mod:`~flamespec.transport.majorant`
 (one copy of each formula serves both back ends).  This module only prepares inputs and picks the kernel.
-Parallel over blocks of rays (``prange``).
+Parallel over blocks of rays: the serial ``nogil`` kernel in threads (:func:`run_walk`; no parfor variant).
 
 Speed without changing the scheme (same segments, same midpoints; agreement with numpy to ~1e-15 relative):
 an O(1) table index for temperature grids uniform in T or 1/T (:func:`flamespec.transport.interp.table_grid_map`,
@@ -81,7 +81,7 @@ __all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_b
 
 #: Default early-termination threshold of the fast back end (see the module docstring for the bound).
 DEFAULT_T_MIN = 1e-6
-#: Rays per work item of the parallel loop (neighbouring rays share voxels: cache locality).
+#: Rays per work item of a walk (neighbouring rays share voxels: cache locality).
 RAY_BLOCK = 32
 #: Rays per kernel call of a thread of a parallel walk (:func:`run_walk`): 32 blocks.
 THREAD_RAYS = 32 * RAY_BLOCK
