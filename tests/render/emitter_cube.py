@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from flamespec.render.geometry import Scene, box_mesh
+from flamespec.render.geometry import Scene, box_mesh, quad_mesh
 from flamespec.transport.grid import GridSpec
 from flamespec.transport.medium import Medium, MediumTables
 
@@ -43,3 +43,17 @@ def assert_room_flux(tracer, scene, expected, n=20000, seed=3):
     mean, err = flux.mean(axis=0), flux.std(axis=0) / np.sqrt(n)
     assert np.all(np.abs(mean - expected) < 4 * err), (mean / expected, err / expected)
     assert np.all(err / expected < 0.05)
+
+
+def floor_and_wall():
+    """A floor 2 cm below the emitter cube and a wall 0.15 m beside it facing it (albedo 0.6), and four points on them.
+
+    Returns ``(scene, points, normals, albedo)``: two points on the floor, two on the wall.
+    """
+    floor = quad_mesh([-1, -1, -S / 2 - 0.02], [2, 0, 0], [0, 2, 0], albedo=0.6)
+    wall = quad_mesh([-1, 0.15, -S / 2 - 0.02], [2, 0, 0], [0, 0, 1.0], albedo=0.6)     # normal -y (toward the cube)
+    wall = type(wall)(wall.vertices, wall.faces[:, ::-1], 0.6, wall.uv, None, None, None, "wall")
+    z = -S / 2 - 0.02
+    pts = np.array([[0.03, -0.05, z], [0.2, -0.1, z], [0.0, 0.15 - 1e-9, 0.0], [0.1, 0.15 - 1e-9, 0.2]])
+    nrm = np.array([[0, 0, 1.0], [0, 0, 1.0], [0, -1.0, 0], [0, -1.0, 0]])
+    return Scene([floor, wall], 3), pts, nrm, np.full((4, 3), 0.6)

@@ -10,15 +10,12 @@ import dataclasses
 
 import numpy as np
 import pytest
+from emitter_cube import assert_room_flux, closed_room, emitter_cube, floor_and_wall
 
 from flamespec.errors import ValidationError
-from emitter_cube import S, assert_room_flux, closed_room, emitter_cube
-
 from flamespec.render.camera import PinholeCamera
-from flamespec.render.geometry import Scene, quad_mesh
 from flamespec.render.guiding import build_guide, train_guide
 from flamespec.render.pathtrace import PathTracer
-
 
 
 def _lobe_guide(levels=1):
@@ -58,21 +55,14 @@ def test_guide_rejects_negative_values():
 
 
 def _scene():
-    floor = quad_mesh([-1, -1, -S / 2 - 0.02], [2, 0, 0], [0, 2, 0], albedo=0.6)
-    wall = quad_mesh([-1, 0.15, -S / 2 - 0.02], [2, 0, 0], [0, 0, 1.0], albedo=0.6)     # normal -y (toward the cube)
-    wall = type(wall)(wall.vertices, wall.faces[:, ::-1], 0.6, wall.uv, None, None, None, "wall")
-    return Scene([floor, wall], 3)
+    return floor_and_wall()[0]
 
 
 def test_guided_mis_agrees_with_point_estimator():
     """Floor and wall near a self-absorbing emitter, one bounce: guided MIS (also with 1 light sample at bounce points)
     has the point estimator's mean within 4 sigma."""
     med = emitter_cube(30.0)
-    sc = _scene()
-    z = -S / 2 - 0.02
-    pts = np.array([[0.03, -0.05, z], [0.2, -0.1, z], [0.0, 0.15 - 1e-9, 0.0], [0.1, 0.15 - 1e-9, 0.2]])
-    nrm = np.array([[0, 0, 1.0], [0, 0, 1.0], [0, -1.0, 0], [0, -1.0, 0]])
-    alb = np.full((4, 3), 0.6)
+    sc, pts, nrm, alb = floor_and_wall()
     cam = PinholeCamera((0.0, -0.6, 0.2), (0.0, 0.1, 0.0), (0, 0, 1), 70.0, 32, 24)
     base = PathTracer(med, sc, light_samples=8, bounces=1)
     guide = train_guide(base, cam, seed=3, scale=1, iterations=2, cells=(2, 2, 2), levels=2)

@@ -5,18 +5,14 @@ conserves energy in a closed room."""
 import dataclasses
 
 import numpy as np
-from emitter_cube import S, assert_room_flux, closed_room, emitter_cube
+from emitter_cube import S, assert_room_flux, closed_room, emitter_cube, floor_and_wall
 
-from flamespec.render.geometry import Scene, quad_mesh
 from flamespec.render.patch_lights import build_patch_lights, with_patch_lights
 from flamespec.render.pathtrace import PathTracer
 
 
 def _scene():
-    floor = quad_mesh([-1, -1, -S / 2 - 0.02], [2, 0, 0], [0, 2, 0], albedo=0.6)
-    wall = quad_mesh([-1, 0.15, -S / 2 - 0.02], [2, 0, 0], [0, 0, 1.0], albedo=0.6)
-    wall = type(wall)(wall.vertices, wall.faces[:, ::-1], 0.6, wall.uv, None, None, None, "wall")
-    return Scene([floor, wall], 3)
+    return floor_and_wall()[0]
 
 
 def test_patch_pdf_integrates_to_one_and_is_sampled_as_stated():
@@ -64,11 +60,7 @@ def test_patch_mis_agrees_with_plain_estimators():
     """Floor and wall near a self-absorbing emitting cube, one bounce: MIS with patch samples (1 and 2 per point)
     has the mean of plain MIS and of the point estimator within 4 sigma."""
     med = emitter_cube(30.0)
-    sc = _scene()
-    z = -S / 2 - 0.02
-    pts = np.array([[0.03, -0.05, z], [0.2, -0.1, z], [0.0, 0.15 - 1e-9, 0.0], [0.1, 0.15 - 1e-9, 0.2]])
-    nrm = np.array([[0, 0, 1.0], [0, 0, 1.0], [0, -1.0, 0], [0, -1.0, 0]])
-    alb = np.full((4, 3), 0.6)
+    sc, pts, nrm, alb = floor_and_wall()
     base = PathTracer(med, sc, light_samples=8, bounces=1)
     lights = build_patch_lights(base, patches=2000, seed=3)
     runs = {"patches": dataclasses.replace(base, patch_lights=lights),
