@@ -9,7 +9,7 @@ pytest.importorskip("numba")
 from random_medium import random_medium  # noqa: E402
 
 from flamespec.transport import march_numba as nbm  # noqa: E402
-from flamespec.transport.ray_order import interleave_blocks, locality_order  # noqa: E402
+from flamespec.transport.ray_order import locality_order  # noqa: E402
 from flamespec.transport.refractive import march_refractive, refractive_field  # noqa: E402
 
 
@@ -59,26 +59,6 @@ def test_ray_order_changes_no_result(monkeypatch, nC):
     for a, b in zip(given, sorted_):
         for x, y in zip(a, b):
             assert np.array_equal(x, y)
-
-
-@pytest.mark.parametrize("n, ways", [(1000, 2), (1024, 2), (999, 3), (64, 2), (5000, 1)])
-def test_interleave_blocks_deals_whole_blocks_from_far_apart_segments(n, ways):
-    """A permutation of whole blocks; the blocks handed out together come from the `ways` segments of the order
-    (neighbouring blocks of the sorted order never run side by side on two threads)."""
-    order = np.random.default_rng(n).permutation(n).astype(np.int64)
-    out = interleave_blocks(order, 32, ways)
-    assert np.array_equal(np.sort(out), np.arange(n))
-    blocks = [order[i:i + 32] for i in range(0, n, 32)]
-    got = [out[i:i + 32] for i in range(0, n, 32)]
-    assert sorted(map(tuple, blocks)) == sorted(map(tuple, got))       # whole blocks, rays unchanged inside
-    nb = n // 32                                                        # full blocks (a partial one stays last)
-    assert np.array_equal(got[-1], blocks[-1]) or n % 32 == 0
-    if ways > 1 and nb >= 2 * ways:
-        per = -(-nb // ways)
-        pos = [next(k for k, b in enumerate(blocks) if np.array_equal(b, g)) for g in got]
-        assert pos[:ways] == [k * per for k in range(ways)]              # first round: one block per segment
-    else:
-        assert out is order
 
 
 @pytest.mark.parametrize("nC", [3, 12])
