@@ -3,6 +3,7 @@ interpolant of the field synthesised on the finer grid, so coarser grids hold po
 (the resolution rows of the error report rely on it)."""
 
 import numpy as np
+import pytest
 
 from flamespec.render.pool_fires import fractal_noise, pool_fire
 
@@ -13,12 +14,13 @@ def test_noise_on_its_own_grid_is_unchanged():
                                   fractal_noise(sh, sp, 0.05, seed=3))
 
 
-def test_coarse_noise_is_the_fine_noise_at_the_coarse_centres():
-    # grids nested by 3: coarse centre i lies on fine centre 3 i + 1, so the interpolant there is the fine value
-    fine, coarse = (15, 9, 21), (5, 3, 7)
+# grids nested by 3: coarse centre i lies on fine centre 3 i + 1, so the interpolant there is the fine value; even
+# sizes carry a Nyquist mode whose phase at those points is +-1 whatever the convention, so they must hold it too
+@pytest.mark.parametrize("fine, coarse, seed", [((15, 9, 21), (5, 3, 7), 1), ((12, 18, 24), (4, 6, 8), 2)])
+def test_coarse_noise_is_the_fine_noise_at_the_coarse_centres(fine, coarse, seed):
     sp = np.array([0.01, 0.012, 0.008])
-    f = fractal_noise(fine, sp, 0.05, seed=1)
-    c = fractal_noise(coarse, 3 * sp, 0.05, seed=1, synthesis_shape=fine)
+    f = fractal_noise(fine, sp, 0.05, seed=seed)
+    c = fractal_noise(coarse, 3 * sp, 0.05, seed=seed, synthesis_shape=fine)
     np.testing.assert_allclose(c, f[1::3, 1::3, 1::3], rtol=0, atol=1e-12)
 
 
@@ -27,16 +29,6 @@ def test_pool_fire_noise_resolution_keeps_the_box_and_converges():
     b = pool_fire(48)
     assert np.allclose(a.bounds_min, b.bounds_min) and np.allclose(a.bounds_max, b.bounds_max)
     assert a.shape != b.shape and np.isfinite(a.temperature).all()
-
-
-def test_even_grids_nested_by_three_hold_the_fine_values():
-    # even sizes carry a Nyquist mode; at fine-grid points (coarse centre i = fine centre 3 i + 1) its phase is
-    # +-1 whatever the convention, so the interpolant must return the fine samples there
-    fine, coarse = (12, 18, 24), (4, 6, 8)
-    sp = np.array([0.01, 0.012, 0.008])
-    f = fractal_noise(fine, sp, 0.05, seed=2)
-    c = fractal_noise(coarse, 3 * sp, 0.05, seed=2, synthesis_shape=fine)
-    np.testing.assert_allclose(c, f[1::3, 1::3, 1::3], rtol=0, atol=1e-12)
 
 
 def test_interpolant_is_the_direct_sum_of_the_half_spectrum():
