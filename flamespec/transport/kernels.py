@@ -64,11 +64,22 @@ def _scalar_select(c, a, b):
 DEFAULT_REBIND = {"_select": _scalar_select}
 
 
+def _options_text(options: dict) -> tuple:
+    """Numba options as text that is the same in every process: a set (numba's ``fastmath={"arcp", ...}``) is
+    written sorted, since the order of a set of strings changes with the interpreter's hash seed (so the cached
+    kernel's name, and whether a later process finds it, would change from run to run)."""
+    def text(value):
+        if isinstance(value, (set, frozenset)):
+            return "{" + ", ".join(sorted(map(repr, value))) + "}"
+        return repr(value)
+    return tuple(sorted(f"({k!r}, {text(v)})" for k, v in options.items()))
+
+
 def _describe(v) -> str:
     """A description of a binding that is the same in every process (names the cached kernels)."""
     if isinstance(v, Spec):
         return f"Spec({_describe(v.fn)}, {sorted((k, _describe(x)) for k, x in v.rebind.items())}, " \
-               f"{sorted(map(repr, v.options.items()))})"
+               f"{list(_options_text(v.options))})"
     return f"{getattr(v, '__module__', '')}.{getattr(v, '__qualname__', type(v).__name__)}"
 
 
@@ -118,7 +129,7 @@ class Factory:
             return fn
         fn = _home(fn)
         opts = {"inline": "always", "fastmath": False} if not options else dict(options)
-        key = (fn, tuple(sorted((k, id(v)) for k, v in bind.items())), tuple(sorted(map(repr, opts.items()))))
+        key = (fn, tuple(sorted((k, id(v)) for k, v in bind.items())), _options_text(opts))
         hit = self._memo.get(key)
         if hit is not None:
             return hit

@@ -1,6 +1,10 @@
 """Cold start: a render that must first compile the numba kernels says so before the march, and the kernels can be
 compiled ahead of time (python -m flamespec.transport.compile_kernels)."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -31,3 +35,26 @@ def test_render_says_when_it_compiles_kernels(monkeypatch, ready):
     pipeline.render_volume(vol, pipeline.auto_camera(vol, 4, 4), RenderOptions(mode="xyz", bins=10),
                            progress=False, log=said.append)
     assert any("compiling the ray-marching kernels, once" in s for s in said) == (not ready)
+
+
+_NAMES = """
+from flamespec.transport import walk_numba
+from flamespec.transport.kernels import default_factory
+for stepper, operation, batched in (("straight", "xyz", True), ("straight", "channels", True),
+                                    ("straight", "channels", False), ("bent", "xyz", False)):
+    walk_numba.walk_kernel(stepper, operation, True, batched=batched)
+print("\\n".join(sorted(d.py_func.__qualname__ for d in default_factory()._memo.values())))
+"""
+
+
+def test_cached_kernel_names_do_not_depend_on_the_hash_seed():
+    # numba finds a cached kernel by its name; a name that changed with PYTHONHASHSEED (the order of a set of
+    # fastmath flags) made about every second process compile the march again (measured: the README's na-flame
+    # render took 12.7 s instead of 3.1 s in such a process)
+    names = set()
+    for seed in ("0", "1", "2", "3", "4", "5"):
+        out = subprocess.run([sys.executable, "-c", _NAMES], capture_output=True, text=True, check=True,
+                             env={**os.environ, "PYTHONHASHSEED": seed}).stdout
+        assert out.count("\n") > 10
+        names.add(out)
+    assert len(names) == 1
