@@ -7,9 +7,11 @@ the same formulas, "auto" picks numba when it can be imported.
 
 from __future__ import annotations
 
+import types
+
 from flamespec.errors import ValidationError
 
-__all__ = ["BACKENDS", "DEFAULT_BACKEND", "check_backend", "numba_available", "resolve_backend"]
+__all__ = ["BACKENDS", "DEFAULT_BACKEND", "check_backend", "numba_available", "resolve_backend", "with_globals"]
 
 #: The back ends: "numpy" (the reference), "numba" (the fast kernels), "auto" (numba when importable).
 BACKENDS = ("auto", "numpy", "numba")
@@ -39,3 +41,23 @@ def resolve_backend(backend: str) -> str:
     if backend == "auto":
         return "numba" if numba_available() else "numpy"
     return backend
+
+
+def with_globals(fn: types.FunctionType, bindings: dict) -> types.FunctionType:
+    """``fn`` (a module-level function) with the same code, name and file, its global names ``bindings`` re-pointed
+    (e.g. to the compiled versions of the functions it calls), for ``numba.njit(cache=True)``.
+
+    This is how a kernel built at run time stays cacheable.  Numba finds a cached kernel by its file, qualified
+    name and line, and accepts it when the key matches, which includes the pickled contents of the function's
+    closure cells; a compiled callee pickles with a per-process id, so a kernel *defined inside a function* that
+    calls a dispatcher of that function's scope got a new key in every process and was compiled again by each
+    (measured: the path tracer's triangle and light-pdf kernels, 2026-12-15).  A clone of a module-level function
+    has no closure, so its key is the same in every process.
+    """
+    g = dict(fn.__globals__)
+    g.update(bindings)
+    clone = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
+    clone.__qualname__ = fn.__qualname__
+    clone.__module__ = fn.__module__
+    clone.__doc__ = fn.__doc__
+    return clone

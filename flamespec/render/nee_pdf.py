@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from flamespec.backend import with_globals
+
 __all__ = ["segment_t2", "direction_pdf", "ray_box_span"]
 
 
@@ -106,6 +108,53 @@ def _numpy_pdf(o, d, lo, h, shape, q, t0, t1, rows):
     return out
 
 
+def _pdf_kernel(o, d, lo, h, nx, ny, nz, q, t0, t1, rows, out):  # pragma: no cover - compiled
+    """``p(w)`` of each ray by the 3-D DDA (the numba back end of :func:`direction_pdf`; ``_prange`` is
+    ``numba.prange`` and ``_seg`` :func:`segment_t2` compiled inline, bound at build time)."""
+    for r in _prange(o.shape[0]):  # noqa: F821 (bound by _numba_kernel)
+        k = rows[r]
+        t, tend = t0[r], t1[r]
+        if not tend > t:
+            out[r] = 0.0
+            continue
+        cell = np.empty(3, np.int64)
+        step = np.empty(3, np.int64)
+        tmax = np.empty(3)
+        tdel = np.empty(3)
+        dims = (nx, ny, nz)
+        for a in range(3):
+            pa = o[r, a] + (t + 1e-12 * (tend - t)) * d[r, a]
+            c = int(np.floor((pa - lo[a]) / h[a]))
+            cell[a] = min(max(c, 0), dims[a] - 1)
+            if d[r, a] > 0:
+                step[a] = 1
+                tmax[a] = (lo[a] + (cell[a] + 1) * h[a] - o[r, a]) / d[r, a]
+                tdel[a] = h[a] / d[r, a]
+            elif d[r, a] < 0:
+                step[a] = -1
+                tmax[a] = (lo[a] + cell[a] * h[a] - o[r, a]) / d[r, a]
+                tdel[a] = -h[a] / d[r, a]
+            else:
+                step[a] = 0
+                tmax[a] = np.inf
+                tdel[a] = np.inf
+        acc = 0.0
+        while True:
+            ax = 0
+            if tmax[1] < tmax[ax]:
+                ax = 1
+            if tmax[2] < tmax[ax]:
+                ax = 2
+            te = min(tmax[ax], tend)
+            acc += q[k, cell[0], cell[1], cell[2]] * _seg(t, te)  # noqa: F821
+            t = te
+            cell[ax] += step[ax]
+            tmax[ax] += tdel[ax]
+            if t >= tend or cell[ax] < 0 or cell[ax] >= dims[ax]:
+                break
+        out[r] = acc
+
+
 _KERNEL = None
 
 
@@ -113,55 +162,10 @@ def _numba_kernel():
     global _KERNEL
     if _KERNEL is None:
         import numba
-
-        seg = numba.njit(inline="always")(segment_t2)
-
-        @numba.njit(parallel=True, cache=True)
-        def kernel(o, d, lo, h, nx, ny, nz, q, t0, t1, rows, out):  # pragma: no cover - compiled
-            for r in numba.prange(o.shape[0]):
-                k = rows[r]
-                t, tend = t0[r], t1[r]
-                if not tend > t:
-                    out[r] = 0.0
-                    continue
-                cell = np.empty(3, np.int64)
-                step = np.empty(3, np.int64)
-                tmax = np.empty(3)
-                tdel = np.empty(3)
-                dims = (nx, ny, nz)
-                for a in range(3):
-                    pa = o[r, a] + (t + 1e-12 * (tend - t)) * d[r, a]
-                    c = int(np.floor((pa - lo[a]) / h[a]))
-                    cell[a] = min(max(c, 0), dims[a] - 1)
-                    if d[r, a] > 0:
-                        step[a] = 1
-                        tmax[a] = (lo[a] + (cell[a] + 1) * h[a] - o[r, a]) / d[r, a]
-                        tdel[a] = h[a] / d[r, a]
-                    elif d[r, a] < 0:
-                        step[a] = -1
-                        tmax[a] = (lo[a] + cell[a] * h[a] - o[r, a]) / d[r, a]
-                        tdel[a] = -h[a] / d[r, a]
-                    else:
-                        step[a] = 0
-                        tmax[a] = np.inf
-                        tdel[a] = np.inf
-                acc = 0.0
-                while True:
-                    ax = 0
-                    if tmax[1] < tmax[ax]:
-                        ax = 1
-                    if tmax[2] < tmax[ax]:
-                        ax = 2
-                    te = min(tmax[ax], tend)
-                    acc += q[k, cell[0], cell[1], cell[2]] * seg(t, te)
-                    t = te
-                    cell[ax] += step[ax]
-                    tmax[ax] += tdel[ax]
-                    if t >= tend or cell[ax] < 0 or cell[ax] >= dims[ax]:
-                        break
-                out[r] = acc
-
-        _KERNEL = kernel
+        # a module-level body with its callees bound as globals: the same cached kernel in every process
+        # (flamespec.backend.with_globals)
+        _KERNEL = numba.njit(parallel=True, cache=True)(
+            with_globals(_pdf_kernel, {"_prange": numba.prange, "_seg": numba.njit(inline="always")(segment_t2)}))
     return _KERNEL
 
 

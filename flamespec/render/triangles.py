@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flamespec.backend import DEFAULT_BACKEND, resolve_backend
+from flamespec.backend import DEFAULT_BACKEND, resolve_backend, with_globals
 from flamespec.errors import MissingDependencyError
 
 __all__ = ["EPS_DET", "moller_trumbore", "intersect_triangles"]
@@ -75,43 +75,44 @@ def _intersect_numpy(o, d, v0, e1, e2, t_max):
     return t_best, tri, bu, bv
 
 
+def _kernel(o, d, v0, e1, e2, t_max, t_out, tri_out, u_out, v_out):  # pragma: no cover - compiled
+    """Nearest hit of each ray over all triangles (the numba back end; ``_mt`` is :func:`moller_trumbore`
+    compiled inline).  Triangles as (3, F) arrays: the loop over f reads contiguous memory."""
+    for i in range(o.shape[0]):
+        best = t_max[i]
+        bt = -1
+        bu = 0.0
+        bv = 0.0
+        ox, oy, oz, dx, dy, dz = o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2]
+        for f in range(v0.shape[1]):
+            t, u, v, hit = _mt(ox, oy, oz, dx, dy, dz, v0[0, f], v0[1, f], v0[2, f],  # noqa: F821 (bound)
+                               e1[0, f], e1[1, f], e1[2, f], e2[0, f], e2[1, f], e2[2, f])
+            if hit and t < best:
+                best = t
+                bt = f
+                bu = u
+                bv = v
+        t_out[i] = best
+        tri_out[i] = bt
+        u_out[i] = bu
+        v_out[i] = bv
+
+
 _numba_kernel = None
 
 
 def _get_numba_kernel():
-    """The numba back end, compiled (or loaded from the cache) on first use from :func:`moller_trumbore`."""
+    """The numba back end, compiled (or loaded from the cache) on first use from :func:`moller_trumbore`
+    (:func:`flamespec.backend.with_globals`: the same cached kernel in every process)."""
     global _numba_kernel
     if _numba_kernel is None:
         try:
             import numba  # optional: the numpy back end works without it
         except ImportError as exc:
             raise MissingDependencyError("backend='numba' needs numba: pip install numba") from exc
-        mt = numba.njit(inline="always")(moller_trumbore)
-
-        # triangles as (3, F) arrays: the loop over f reads contiguous memory.  error_model="numpy": the formula
-        # never divides by zero, so numba's zero-division checks are only a cost.
-        @numba.njit(nogil=True, cache=True, error_model="numpy")
-        def kernel(o, d, v0, e1, e2, t_max, t_out, tri_out, u_out, v_out):
-            for i in range(o.shape[0]):
-                best = t_max[i]
-                bt = -1
-                bu = 0.0
-                bv = 0.0
-                ox, oy, oz, dx, dy, dz = o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2]
-                for f in range(v0.shape[1]):
-                    t, u, v, hit = mt(ox, oy, oz, dx, dy, dz, v0[0, f], v0[1, f], v0[2, f],
-                                      e1[0, f], e1[1, f], e1[2, f], e2[0, f], e2[1, f], e2[2, f])
-                    if hit and t < best:
-                        best = t
-                        bt = f
-                        bu = u
-                        bv = v
-                t_out[i] = best
-                tri_out[i] = bt
-                u_out[i] = bu
-                v_out[i] = bv
-
-        _numba_kernel = kernel
+        # error_model="numpy": the formula never divides by zero, so numba's zero-division checks are only a cost
+        _numba_kernel = numba.njit(nogil=True, cache=True, error_model="numpy")(
+            with_globals(_kernel, {"_mt": numba.njit(inline="always")(moller_trumbore)}))
     return _numba_kernel
 
 

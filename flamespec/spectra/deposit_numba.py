@@ -31,6 +31,7 @@ from pathlib import Path
 import numba as nb
 import numpy as np
 
+from flamespec.backend import with_globals
 from flamespec.spectra import lineshape as _ls
 
 __all__ = ["compile_formulas", "build_kernel", "deposit_kernel", "faddeeva_re", "formula_fingerprint",
@@ -38,17 +39,6 @@ __all__ = ["compile_formulas", "build_kernel", "deposit_kernel", "faddeeva_re", 
 
 #: lineshape globals that the compiled formulas take from numba's world instead of scipy's
 _NUMBA_PRIMITIVES = {"erfc": math.erfc}
-
-
-def _clone(fn, deps):
-    """``fn`` with the same code object and its globals updated by ``deps`` (module attributes read now)."""
-    g = dict(fn.__globals__)
-    g.update(deps)
-    clone = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
-    clone.__qualname__ = fn.__qualname__
-    clone.__module__ = fn.__module__
-    clone.__doc__ = fn.__doc__
-    return clone
 
 
 def compile_formulas(module=_ls, *, cache=False):
@@ -67,7 +57,7 @@ def compile_formulas(module=_ls, *, cache=False):
                 deps[used] = build("faddeeva_re_weideman")
             elif used in names and used != name:
                 deps[used] = build(used)
-        out[name] = nb.njit(cache=cache, fastmath=False, inline="always")(_clone(fn, deps))
+        out[name] = nb.njit(cache=cache, fastmath=False, inline="always")(with_globals(fn, deps))
         return out[name]
 
     for name in names:
@@ -230,12 +220,12 @@ def build_kernel(module=_ls, *, cache=False, parallel=True):
     g = dict(vars(F), GAUSSIAN=module.GAUSSIAN, LORENTZ=module.LORENTZ, VOIGT=module.VOIGT,
              _FINGERPRINT=formula_fingerprint(module))
     jit = nb.njit(cache=cache, fastmath=False)
-    g["_tail_outer"] = jit(_clone(_tail_outer, g))
-    g["_voigt_int"] = jit(_clone(_voigt_int, g))
-    g["_one_line"] = jit(_clone(_one_line, g))
-    kern = nb.njit(cache=cache, fastmath=False, parallel=parallel)(_clone(_kernel, g))
-    kern_lines = nb.njit(cache=cache, fastmath=False, parallel=parallel)(_clone(_kernel_lines, g))
-    fp = jit(_clone(_fingerprint, g))
+    g["_tail_outer"] = jit(with_globals(_tail_outer, g))
+    g["_voigt_int"] = jit(with_globals(_voigt_int, g))
+    g["_one_line"] = jit(with_globals(_one_line, g))
+    kern = nb.njit(cache=cache, fastmath=False, parallel=parallel)(with_globals(_kernel, g))
+    kern_lines = nb.njit(cache=cache, fastmath=False, parallel=parallel)(with_globals(_kernel_lines, g))
+    fp = jit(with_globals(_fingerprint, g))
     dispatchers = list(vars(F).values()) + [g["_tail_outer"], g["_voigt_int"], g["_one_line"], kern, kern_lines, fp]
     state = {"checked": not cache}
 
