@@ -11,7 +11,8 @@ import types
 
 from flamespec.errors import ValidationError
 
-__all__ = ["BACKENDS", "DEFAULT_BACKEND", "check_backend", "numba_available", "resolve_backend", "with_globals"]
+__all__ = ["BACKENDS", "DEFAULT_BACKEND", "check_backend", "numba_available", "resolve_backend", "with_globals",
+           "compiled_or_cached"]
 
 #: The back ends: "numpy" (the reference), "numba" (the fast kernels), "auto" (numba when importable).
 BACKENDS = ("auto", "numpy", "numba")
@@ -61,3 +62,16 @@ def with_globals(fn: types.FunctionType, bindings: dict) -> types.FunctionType:
     clone.__module__ = fn.__module__
     clone.__doc__ = fn.__doc__
     return clone
+
+
+def compiled_or_cached(dispatcher) -> bool:
+    """Whether a numba dispatcher is compiled in this process or has entries in numba's disk cache for its current
+    source (then its first call loads it instead of compiling).  A heuristic for the "compiling kernels, once"
+    notices: it reads numba's cache index, not the exact argument types; True when numba's internals do not
+    allow the check (say nothing rather than fail a render)."""
+    if dispatcher.signatures:
+        return True
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 -- numba internals changed
+        return True

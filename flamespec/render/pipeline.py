@@ -39,6 +39,7 @@ from flamespec.render.patch_lights import with_patch_lights
 from flamespec.render.pixel_filter import pixel_sample_offsets
 from flamespec.render.scene import Scene as SceneFile
 from flamespec.render.showcase import SHOWCASES
+from flamespec.spectra.deposit import deposit_kernels_ready
 from flamespec.transport.march import kernels_need_compiling, render_image
 from flamespec.transport.refractive import refractive_field
 from flamespec.transport.scatter import ScatteringSpec
@@ -63,6 +64,12 @@ class RenderResult:
     timings: dict = field(default_factory=dict)
     medium: object = None
     references: tuple[str, ...] = ()
+
+
+#: The cold-start notice (measured on the idle 2-core machine, 2026-12-15: the README's na-flame render from an
+#: empty numba cache, ~4 s for the line tables' kernels and ~10 s for the march's).
+_COMPILING = ("compiling numba kernels, once (about 15 s on an idle 2-core machine; later runs load them from "
+              "numba's cache; `python -m flamespec.transport.compile_kernels` compiles the march's ahead of time)")
 
 
 def _noop(*_args) -> None:
@@ -112,6 +119,14 @@ def render_volume(volume, camera, opts: RenderOptions = RenderOptions(), *, mesh
     n_abs = len(volume.species) + (volume.soot_volume_fraction is not None)
     check_budget(estimate_render(int(np.prod(volume.shape)), camera.width, camera.height, opts,
                                  n_absorbers=max(n_abs, 1), longest_axis=max(volume.shape)), budget)
+    # a fresh install compiles the numba kernels on first use: say so before the tables (whose line deposition
+    # compiles first) rather than after them
+    said_compiling = False
+    if medium is None and not (meshes or opts.needs_path_tracer) and (
+            kernels_need_compiling(3 if opts.mode == "xyz" else 0, opts.march.backend)
+            or (volume.species and not deposit_kernels_ready(opts.march.backend))):
+        say(_COMPILING)
+        said_compiling = True
     t0 = time.perf_counter()
     if medium is None or spectra is None:
         medium, spectra = build_medium(volume, opts.mode, opts.spectral)
@@ -137,9 +152,8 @@ def render_volume(volume, camera, opts: RenderOptions = RenderOptions(), *, mesh
             f"{len(meshes)} meshes, refraction {'x%g' % opts.refraction_exaggerate if opts.refraction else 'off'})")
     else:
         m = opts.march
-        if kernels_need_compiling(medium.n_channels, m.backend):
-            say("compiling the ray-marching kernels, once (about 20 s on an idle 2-core machine; later runs load "
-                "them from numba's cache; `python -m flamespec.transport.compile_kernels` does it ahead of time)")
+        if not said_compiling and kernels_need_compiling(medium.n_channels, m.backend):
+            say(_COMPILING)
         rad = render_image(medium, camera, backend=m.backend, progress=progress, seed=m.seed,
                            step_fraction=m.step_fraction, jitter=m.jitter, background=bg, spp=opts.spp,
                            pixel_offsets=offsets)

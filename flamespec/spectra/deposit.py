@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from flamespec.backend import DEFAULT_BACKEND, resolve_backend
+from flamespec.backend import DEFAULT_BACKEND, compiled_or_cached, resolve_backend
 from flamespec.errors import MissingDependencyError, ValidationError
 from flamespec.spectra import lineshape as _ls
 
-__all__ = ["PROFILES", "DEFAULT_WING_CUTOFF", "deposit", "deposit_per_line", "LineDeposits"]
+__all__ = ["PROFILES", "DEFAULT_WING_CUTOFF", "deposit", "deposit_per_line", "deposit_kernels_ready", "LineDeposits"]
 
 #: Profile names accepted by :func:`deposit` and their codes in the compiled kernel.
 PROFILES = _ls.PROFILE_CODES
@@ -134,6 +134,16 @@ def _numba_kernel():
     except ImportError:
         raise MissingDependencyError("deposit(backend='numba') needs numba: pip install numba") from None
     return deposit_numba.deposit_kernel
+
+
+def deposit_kernels_ready(backend: str = DEFAULT_BACKEND) -> bool:
+    """Whether the numba kernel of :func:`deposit_per_line` (the culled species tables of a render,
+    :func:`flamespec.spectra.cross_sections.species_table`) is compiled in this process or in numba's disk cache,
+    so a render's line tables will not first compile it (a few seconds, once per install); always True for the
+    numpy back end or without numba."""
+    if resolve_backend(backend) != "numba":
+        return True
+    return compiled_or_cached(_numba_kernel().entry_points[1])
 
 
 def deposit(edges, centers, strengths, doppler_hwhm, lorentz_hwhm, profile="voigt",

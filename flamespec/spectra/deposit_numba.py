@@ -249,6 +249,7 @@ def build_kernel(module=_ls, *, cache=False, parallel=True):
 
     deposit_kernel.formulas = F
     deposit_kernel.per_line = per_line
+    deposit_kernel.entry_points = (kern, kern_lines)     # (deposit, deposit_per_line)
     return deposit_kernel
 
 

@@ -30,11 +30,12 @@ def test_kernels_are_ready_after_compile_all():
 @pytest.mark.parametrize("ready", [True, False])
 def test_render_says_when_it_compiles_kernels(monkeypatch, ready):
     monkeypatch.setattr(pipeline, "kernels_need_compiling", lambda n_channels, backend: not ready)
+    monkeypatch.setattr(pipeline, "deposit_kernels_ready", lambda backend: True)
     vol = pool_fire(8)
     said = []
     pipeline.render_volume(vol, pipeline.auto_camera(vol, 4, 4), RenderOptions(mode="xyz", bins=10),
                            progress=False, log=said.append)
-    assert any("compiling the ray-marching kernels, once" in s for s in said) == (not ready)
+    assert any("compiling numba kernels, once" in s for s in said) == (not ready)
 
 
 _NAMES = """
@@ -58,3 +59,28 @@ def test_cached_kernel_names_do_not_depend_on_the_hash_seed():
         assert out.count("\n") > 10
         names.add(out)
     assert len(names) == 1
+
+
+def test_render_says_it_compiles_before_the_line_tables(monkeypatch):
+    # the line tables compile their deposition kernels first: the notice comes before them, once
+    monkeypatch.setattr(pipeline, "kernels_need_compiling", lambda n_channels, backend: False)
+    monkeypatch.setattr(pipeline, "deposit_kernels_ready", lambda backend: False)
+    vol = pool_fire(8)
+    said = []
+    pipeline.render_volume(vol, pipeline.auto_camera(vol, 4, 4), RenderOptions(mode="xyz", bins=10),
+                           progress=False, log=said.append)
+    notices = [i for i, s in enumerate(said) if "compiling numba kernels, once" in s]
+    tables = [i for i, s in enumerate(said) if s.startswith("preprocessing")]
+    assert len(notices) == 1 and notices[0] < tables[0]
+
+
+def test_deposit_kernels_ready_after_a_deposit():
+    from flamespec.spectra.deposit import deposit, deposit_kernels_ready, deposit_per_line
+    edges = np.linspace(1.0, 2.0, 11)
+    S, w = np.ones((8, 1)), np.full((8, 1), 0.01)
+    sigma = deposit(edges, [1.5], S, w, w, backend="numba")
+    per = deposit_per_line(edges, [1.5], S, w, w, backend="numba")
+    assert deposit_kernels_ready("numba") and deposit_kernels_ready("numpy")
+    # nearly all of S inside the grid (a Voigt line of HWHM ~0.02 at the centre of a grid 1 wide), both kernels
+    assert np.sum(sigma * np.diff(edges), axis=-1) == pytest.approx(np.ones(8), abs=0.03)
+    assert np.array_equal(per.sigma(), sigma)
