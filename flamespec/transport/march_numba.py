@@ -67,6 +67,7 @@ import threading
 import numba
 import numpy as np
 
+from flamespec.backend import compiled_or_cached
 from flamespec.errors import ValidationError
 from flamespec.transport.interrupt import deferred_interrupt
 from flamespec.transport.majorant import COARSEN, build_majorant, coarsen_max
@@ -209,13 +210,7 @@ def kernels_ready(n_channels: int) -> bool:
     numba's disk cache with a current source stamp (then a first render loads it in about a second instead of
     compiling it, ~20 s on an idle 2-core machine).  A heuristic for the "compiling kernels, once" notice: it
     looks at numba's cache index, not at the exact argument types."""
-    kern = walk_kernel("straight", "xyz" if n_channels == 3 else "channels", False)
-    if kern.signatures:
-        return True
-    try:
-        return bool(kern._cache._cache_file._load_index())
-    except Exception:  # noqa: BLE001 -- numba internals changed: say nothing rather than fail a render
-        return True
+    return compiled_or_cached(walk_kernel("straight", "xyz" if n_channels == 3 else "channels", False))
 
 
 def march_numba(medium: Medium, origins, directions, *, step_fraction: float = DEFAULT_STEP_FRACTION,
