@@ -1,4 +1,4 @@
-"""Compiled (numba, parallel, cached) back end of :func:`flamespec.spectra.deposit.deposit`.
+"""Compiled (numba, cached, nogil rows in threads) back end of :func:`flamespec.spectra.deposit.deposit`.
 
 Same algorithm as the numpy reference (:func:`flamespec.spectra.deposit._deposit_numpy`): tail masses q(|x|) at
 the clipped bin edges of each line's window, bin masses from tail differences.  Every formula is one of
@@ -26,6 +26,7 @@ from __future__ import annotations
 import hashlib
 import math
 import types
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numba as nb
@@ -143,46 +144,43 @@ def _one_line(edges, x0, S, dg, gl, code, cut, acc, qbuf, obuf):
     return S * (mass_below(obuf[0], qbuf[0]) + mass_above(obuf[nbins], qbuf[nbins]))  # noqa: F821
 
 
-def _kernel(edges, centers, S, dg, gl, code, cut, nt):
-    B, L = S.shape
+def _rows_into(edges, centers, S, dg, gl, code, cut, b0, b1, l0, l1, acc, outside):
+    """Lines l0..l1-1 of the rows b0..b1-1 deposited, line after line, into ``acc[b - b0]`` (one thread's share of
+    :func:`build_kernel`'s sums)."""
     n = edges.size - 1
-    outside = np.zeros((B, L))
-    acc = np.zeros((B, n))
-    if B >= nt:
-        for b in nb.prange(B):
-            qbuf = np.empty(n + 1)
-            obuf = np.empty(n + 1)
-            for i in range(L):
-                outside[b, i] = _one_line(edges, centers[i], S[b, i], dg[b, i], gl[b, i], code, cut,
-                                          acc[b], qbuf, obuf)
-        return acc, outside
-    for b in range(B):
-        priv = np.zeros((nt, n))
-        step = (L + nt - 1) // nt
-        for c in nb.prange(nt):
-            qbuf = np.empty(n + 1)
-            obuf = np.empty(n + 1)
-            for i in range(c * step, min(L, (c + 1) * step)):
-                outside[b, i] = _one_line(edges, centers[i], S[b, i], dg[b, i], gl[b, i], code, cut,
-                                          priv[c], qbuf, obuf)
-        for c in range(nt):
-            acc[b] += priv[c]
-    return acc, outside
+    qbuf = np.empty(n + 1)
+    obuf = np.empty(n + 1)
+    for b in range(b0, b1):
+        for i in range(l0, l1):
+            outside[b, i] = _one_line(edges, centers[i], S[b, i], dg[b, i], gl[b, i], code, cut,
+                                      acc[b - b0], qbuf, obuf)
 
 
-def _kernel_lines(edges, centers, S, dg, gl, code, cut):
-    # each line's own S * bin mass, (B, L, n), as _kernel adds them (0.0 + v: the same numbers); B in parallel
-    B, L = S.shape
+def _rows_per_line(edges, centers, S, dg, gl, code, cut, b0, b1, per, outside):
+    """Each line's own S * bin mass of the rows b0..b1-1, ``per[b, i]``, as :func:`_rows_into` adds them
+    (0.0 + v: the same numbers)."""
     n = edges.size - 1
-    outside = np.zeros((B, L))
-    per = np.zeros((B, L, n))
-    for b in nb.prange(B):
-        qbuf = np.empty(n + 1)
-        obuf = np.empty(n + 1)
-        for i in range(L):
-            outside[b, i] = _one_line(edges, centers[i], S[b, i], dg[b, i], gl[b, i], code, cut,  # noqa: F821
+    qbuf = np.empty(n + 1)
+    obuf = np.empty(n + 1)
+    for b in range(b0, b1):
+        for i in range(S.shape[1]):
+            outside[b, i] = _one_line(edges, centers[i], S[b, i], dg[b, i], gl[b, i], code, cut,
                                       per[b, i], qbuf, obuf)
-    return per, outside
+
+
+def _in_threads(n_threads, work, n_items):
+    """``work(lo, hi)`` on ``n_threads`` consecutive shares of ``range(n_items)``, each in its own thread (the
+    kernels are ``nogil``); serial for one thread.  Threads instead of numba's ``prange``: a parfor kernel makes
+    numba optimise its callees once more (cold compile of the per-line kernel 4.25 -> ~3 s, 2026-12-15)."""
+    shares = [(k * n_items // n_threads, (k + 1) * n_items // n_threads) for k in range(n_threads)]
+    shares = [sh for sh in shares if sh[1] > sh[0]]
+    if len(shares) <= 1:
+        for lo, hi in shares:
+            work(lo, hi)
+        return
+    with ThreadPoolExecutor(len(shares)) as pool:
+        for f in [pool.submit(work, lo, hi) for lo, hi in shares]:
+            f.result()
 
 
 @nb.njit(cache=True, fastmath=False)
@@ -223,10 +221,10 @@ def build_kernel(module=_ls, *, cache=False, parallel=True):
     g["_tail_outer"] = jit(with_globals(_tail_outer, g))
     g["_voigt_int"] = jit(with_globals(_voigt_int, g))
     g["_one_line"] = jit(with_globals(_one_line, g))
-    kern = nb.njit(cache=cache, fastmath=False, parallel=parallel)(with_globals(_kernel, g))
-    kern_lines = nb.njit(cache=cache, fastmath=False, parallel=parallel)(with_globals(_kernel_lines, g))
+    rows = nb.njit(cache=cache, fastmath=False, nogil=True)(with_globals(_rows_into, g))
+    rows_lines = nb.njit(cache=cache, fastmath=False, nogil=True)(with_globals(_rows_per_line, g))
     fp = jit(with_globals(_fingerprint, g))
-    dispatchers = list(vars(F).values()) + [g["_tail_outer"], g["_voigt_int"], g["_one_line"], kern, kern_lines, fp]
+    dispatchers = list(vars(F).values()) + [g["_tail_outer"], g["_voigt_int"], g["_one_line"], rows, rows_lines, fp]
     state = {"checked": not cache}
 
     def check_cache():
@@ -236,20 +234,54 @@ def build_kernel(module=_ls, *, cache=False, parallel=True):
                     d.recompile()
             state["checked"] = True
 
+    def threads():
+        return int(nb.get_num_threads()) if parallel else 1
+
     def per_line(edges, centers, S, dg, gl, code, cut):
         """(each line's S * bin mass (B, L, n), outside (B, L)): :func:`ordered_sum` of its lines ``sel`` is
         the kernel's sum for those lines in that order, where B >= the number of threads."""
         check_cache()
-        return kern_lines(_arr(edges), _arr(centers), _arr(S), _arr(dg), _arr(gl), int(code), float(cut))
+        edges, centers, S, dg, gl = (_arr(a) for a in (edges, centers, S, dg, gl))
+        B, L = S.shape
+        per = np.zeros((B, L, edges.size - 1))
+        outside = np.zeros((B, L))
+        _in_threads(threads(), lambda b0, b1: rows_lines(edges, centers, S, dg, gl, int(code), float(cut), b0, b1,
+                                                         per, outside), B)
+        return per, outside
 
     def deposit_kernel(edges, centers, S, dg, gl, code, cut):
+        """(sum S * bin mass per row (B, n), outside (B, L)): one row per thread, line after line from 0.0, with
+        at least as many rows as threads; else each row's lines split between the threads, their private sums
+        added in thread order."""
         check_cache()
-        return kern(_arr(edges), _arr(centers), _arr(S), _arr(dg), _arr(gl), int(code), float(cut),
-                    int(nb.get_num_threads()))
+        edges, centers, S, dg, gl = (_arr(a) for a in (edges, centers, S, dg, gl))
+        code, cut = int(code), float(cut)
+        B, L = S.shape
+        n = edges.size - 1
+        nt = threads()
+        outside = np.zeros((B, L))
+        acc = np.zeros((B, n))
+        if B >= nt:
+            _in_threads(nt, lambda b0, b1: rows(edges, centers, S, dg, gl, code, cut, b0, b1, 0, L, acc[b0:b1],
+                                                outside), B)
+            return acc, outside
+        step = (L + nt - 1) // nt
+        for b in range(B):
+            priv = np.zeros((nt, n))
+
+            def chunks(c0, c1, b=b, priv=priv):      # thread c: lines c*step .. into priv[c]
+                for c in range(c0, c1):
+                    rows(edges, centers, S, dg, gl, code, cut, b, b + 1, c * step, min(L, (c + 1) * step),
+                         priv[c:c + 1], outside)
+
+            _in_threads(nt, chunks, nt)
+            for c in range(nt):
+                acc[b] += priv[c]
+        return acc, outside
 
     deposit_kernel.formulas = F
     deposit_kernel.per_line = per_line
-    deposit_kernel.entry_points = (kern, kern_lines)     # (deposit, deposit_per_line)
+    deposit_kernel.entry_points = (rows, rows_lines)     # (deposit, deposit_per_line)
     return deposit_kernel
 
 

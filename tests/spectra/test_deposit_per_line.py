@@ -7,6 +7,7 @@ import pytest
 
 pytest.importorskip("numba")
 
+import numba  # noqa: E402
 import flamespec.spectra.cross_sections as cross_sections  # noqa: E402
 from flamespec.spectra import bundled  # noqa: E402
 from flamespec.spectra.deposit import deposit, deposit_per_line  # noqa: E402
@@ -62,3 +63,25 @@ def test_culled_tables_are_the_ones_deposited_line_set_by_line_set(monkeypatch, 
     assert (new.n_lines_total, new.n_lines_kept, new.cull_bound) == (old.n_lines_total, old.n_lines_kept,
                                                                      old.cull_bound)
     assert 0 < new.n_lines_kept < new.n_lines_total
+
+
+def test_rows_do_not_depend_on_the_number_of_threads():
+    # the compiled deposition runs each temperature row in one thread, line after line from 0.0 (nogil rows
+    # in Python threads): one thread and two give the same numbers, bit for bit
+    rng = np.random.default_rng(7)
+    L, nT = 30, 6
+    lam = rng.uniform(400e-9, 700e-9, L)
+    S, dg = 10 ** rng.uniform(-30, -20, (nT, L)), 10 ** rng.uniform(-13, -11, (nT, L))
+    gl = 10 ** rng.uniform(-13, -10.5, (nT, L))
+    edges = SpectralGrid.uniform(380e-9, 780e-9, 90).edges
+    before = numba.get_num_threads()
+    out = {}
+    try:
+        for nt in sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)}):
+            numba.set_num_threads(nt)
+            out[nt] = (deposit(edges, lam, S, dg, gl), deposit_per_line(edges, lam, S, dg, gl).sigma())
+    finally:
+        numba.set_num_threads(before)
+    for sigma, rows in out.values():
+        np.testing.assert_array_equal(sigma, out[1][0])
+        np.testing.assert_array_equal(rows, out[1][0])
