@@ -1,4 +1,4 @@
-"""The ``flamespec`` command: subcommands db, lines, partition, spectrum, color, render.
+"""The ``flamespec`` command: subcommands db, lines, partition, spectrum, color, render, compile.
 
 Every subcommand prints a readable table by default and one JSON document with ``--json``.  Errors print
 one line ``flamespec: error: ...`` on stderr and exit with status 2 (bad input) or 1 (other failure);
@@ -14,7 +14,7 @@ import sys
 from flamespec import __version__
 from flamespec.errors import FlamespecError
 
-_COMMANDS = ("db", "lines", "partition", "spectrum", "color", "render")
+_COMMANDS = ("db", "lines", "partition", "spectrum", "color", "render", "compile")
 
 
 def build_parser(commands=_COMMANDS) -> argparse.ArgumentParser:

@@ -1,6 +1,7 @@
-"""Compile (or load) every numba kernel ahead of time: ``python -m flamespec.transport.compile_kernels``.
+"""Compile (or load) every march kernel ahead of time: ``python -m flamespec.transport.compile_kernels``
+(``flamespec compile`` compiles these and the line-table and path-tracer kernels, in parallel processes).
 
-A fresh install compiles the ray-marching kernels on first use (about 20 s on an idle 2-core machine, longer when
+A fresh install compiles the ray-marching kernels on first use (6-10 s each on an idle 2-core machine, longer when
 the machine is busy); numba then caches them on disk (``cache=True`` on every kernel; the cache names carry a hash
 of the kernel sources, :data:`flamespec.transport.kernels.SOURCE_TAG`), so later processes load them in about a
 second.  Running this once after installing moves that wait out of the first render: it marches a few rays
@@ -21,7 +22,7 @@ from flamespec.transport.march_numba import march_interval_numba, march_numba
 from flamespec.transport.medium import Medium, MediumTables
 from flamespec.transport.refractive import march_refractive, refractive_field
 
-__all__ = ["compile_all"]
+__all__ = ["VARIANTS", "compile_all"]
 
 
 def _tiny_medium(n_channels: int) -> Medium:
@@ -31,8 +32,14 @@ def _tiny_medium(n_channels: int) -> Medium:
     return Medium(g, np.full(g.shape, 1000.0), np.full((1, *g.shape), 1e-6), MediumTables(Tg, ones, ones, ("a",)))
 
 
-def compile_all(log=print) -> dict:
-    """Compile or load each kernel variant; returns the seconds each took (``log`` reports them)."""
+#: The variants :func:`compile_all` compiles, by name.
+VARIANTS = tuple(f"{step} ({mode})" for mode in ("xyz", "spectral")
+                 for step in ("straight", "interval", "interval, transmittance", "bent"))
+
+
+def compile_all(log=print, only=None) -> dict:
+    """Compile or load each kernel variant (those of :data:`VARIANTS` named in ``only``, default all); returns the
+    seconds each took (``log`` reports them)."""
     o = np.array([[0.0, 0.0, -0.05]] * 4)
     d = np.array([[0.0, 0.0, 1.0]] * 4)
     seconds = {}
@@ -45,6 +52,8 @@ def compile_all(log=print) -> dict:
                  "bent": lambda: march_refractive(med, refractive_field(np.full(med.grid.shape, 1.0003), med.grid),
                                                   o, d, backend="numba")}
         for name, run in steps.items():
+            if only is not None and f"{name} ({mode})" not in only:
+                continue
             t = time.perf_counter()
             run()
             seconds[f"{name} ({mode})"] = time.perf_counter() - t
