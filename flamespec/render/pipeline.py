@@ -69,7 +69,7 @@ class RenderResult:
 #: The cold-start notice (measured on the idle 2-core machine, 2026-12-15: the README's na-flame render from an
 #: empty numba cache, ~4 s for the line tables' kernels and ~10 s for the march's).
 _COMPILING = ("compiling numba kernels, once (about 15 s on an idle 2-core machine; later runs load them from "
-              "numba's cache; `python -m flamespec.transport.compile_kernels` compiles the march's ahead of time)")
+              "numba's cache; `flamespec compile` does it ahead of time)")
 
 
 def _noop(*_args) -> None:
