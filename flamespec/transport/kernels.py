@@ -34,7 +34,7 @@ __all__ = ["Factory", "Spec", "default_factory", "SOURCE_TAG"]
 _HERE = Path(__file__).resolve().parent
 #: The modules whose text decides the compiled kernels (their hash is part of every cached kernel's name).
 _SOURCES = ("rte.py", "interp.py", "grid.py", "verlet.py", "majorant.py", "fastexp.py", "walk_numba.py",
-            "walk_batch.py", "kernels.py")
+            "walk_batch.py", "walk_bent.py", "kernels.py")
 SOURCE_TAG = hashlib.sha1(b"".join((_HERE / f).read_bytes() for f in _SOURCES)).hexdigest()[:10]
 
 

@@ -123,7 +123,8 @@ def chunk_rays(n_channels: int) -> int:
 
 
 def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int, *, parallel: bool,
-             xyz: bool, kernels=None, chunk: int | None = None, keep_transmittance: bool = True):
+             xyz: bool, kernels=None, chunk: int | None = None, keep_transmittance: bool = True,
+             batched: bool | None = None):
     """Run the compiled walk (:func:`flamespec.transport.walk_numba.walk_kernel`) on prepared arrays.
 
     The rays go to the kernel in chunks of ``chunk`` rays (default :func:`chunk_rays`); between chunks a Ctrl-C
@@ -143,7 +144,9 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     # samples in vectorised batches (walk_batch): parallel straight walks in XYZ, and with channels without
     # extra extinction and with at most MAX_LANE_ABSORBERS absorbers; the serial walks (the path tracer's
     # small batches) keep the generic kernel, so a cold start compiles no extra kernel
-    batched = parallel and (xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS))
+    if batched is None:
+        batched = parallel
+    batched = batched and (xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS))
     out_L = np.empty((n, nC))
     out_T = np.empty((n if keep_transmittance or not batched else 0, nC))
     out_x = np.zeros((n, n_extra))

@@ -17,11 +17,15 @@ from flamespec.backend import (
 )
 from flamespec.validate import require_bool, require_choice, require_int, require_number
 
-__all__ = ["BACKENDS", "DEFAULT_BACKEND", "DEFAULT_STEP_FRACTION", "STEP_FRACTION_RANGE", "MarchOptions",
+__all__ = ["BACKENDS", "DEFAULT_BACKEND", "DEFAULT_STEP_FRACTION", "STEP_FRACTION_RANGE", "DEFAULT_CHORD_SAMPLES",
+           "MarchOptions",
            "check_backend", "numba_available", "resolve_backend"]
 
 #: March step as a fraction of the smallest voxel edge (P&P §5 march the grid at about half a voxel).
 DEFAULT_STEP_FRACTION = 0.5
+#: Samples per velocity-Verlet chord of the bent march (:func:`flamespec.transport.refractive.march_refractive`;
+#: 1: one chord, one force lookup per sample).
+DEFAULT_CHORD_SAMPLES = 1
 #: Accepted step fractions: below 1e-3 a 256^3 grid needs > 5e5 steps per ray; above 4 a step skips 4 voxels.
 STEP_FRACTION_RANGE = (1e-3, 4.0)
 

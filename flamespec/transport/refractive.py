@@ -52,7 +52,7 @@ from flamespec.transport.grid import GridSpec
 from flamespec.transport.march import validate_rays
 from flamespec.transport.march_numpy import resolve_background, resolve_offsets, step_length
 from flamespec.transport.medium import Medium
-from flamespec.transport.options import DEFAULT_STEP_FRACTION
+from flamespec.transport.options import DEFAULT_CHORD_SAMPLES, DEFAULT_STEP_FRACTION
 from flamespec.transport.walk import RTEUpdate, walk
 
 __all__ = [
@@ -213,13 +213,15 @@ def integrate_ray(field: RefractiveField, origins, directions, h, n_steps: int):
 # ----------------------------------------------------------------------------------------------------------
 class BentSteps:
     """The stepper of bent rays for :func:`flamespec.transport.walk.walk`: velocity-Verlet chords
-    (:mod:`flamespec.transport.verlet`; Verlet 1967) of ``h = ds / n(entry)`` from the box entry, the first of
-    ``u h``; a chord leaving the box is cut at its face (slab test,
-    :func:`flamespec.transport.grid.ray_box_intersection`) and the ray leaves along ``P_half``.  Records exit points and directions (``exit_p``, ``exit_d``)."""
+    (:mod:`flamespec.transport.verlet`; Verlet 1967) from the box entry, the first of ``u h``, the others of
+    ``k h`` (``h = ds / n(entry)``, ``k = chord_samples``), each sampled at ``k`` equal pieces
+    (:func:`flamespec.transport.verlet.chord_count`); a chord leaving the box is cut at its face (slab test,
+    :func:`flamespec.transport.grid.ray_box_intersection`) and the ray leaves along ``P_half``.  Records exit
+    points and directions (``exit_p``, ``exit_d``: the Verlet point and direction of the chord a ray stopped in)."""
 
-    def __init__(self, field, o, d, t0, t1, u, ds, max_steps):
+    def __init__(self, field, o, d, t0, t1, u, ds, max_steps, chord_samples=1):
         self.field, self.o, self.d, self.t0, self.t1, self.u = field, o, d, t0, t1, u
-        self.ds, self.max_steps = float(ds), int(max_steps)
+        self.ds, self.max_steps, self.k = float(ds), int(max_steps), int(chord_samples)
         self.lo, self.hi = field.grid.bounds_min, field.grid.bounds_max
         self.exit_p = o.copy()
         self.exit_d = d.copy()
@@ -230,37 +232,63 @@ class BentSteps:
         nr = interpolate_index(self.field, r)
         P = verlet.optical_direction(nr[:, None], self.d[idx])
         hstep = verlet.parameter_step(self.ds, nr)           # per-ray parameter step
-        # the first step is u h (may be 0: an empty segment)
-        return idx, (r, P, interpolate_force(self.field, r), hstep, self.u[idx].copy(), 0, None)
+        z = np.zeros(idx.size, dtype=np.int64)
+        # the first step is u h (may be 0: an empty segment), one piece; then k h in k pieces
+        return idx, dict(r=r, P=P, D=interpolate_force(self.field, r), h=hstep, frac=self.u[idx].copy(), steps=z,
+                         q=P.copy(), a=r.copy(), c=np.zeros_like(r), piece=np.zeros(idx.size), last=np.zeros(idx.size), j=z.copy(),
+                         m=z.copy(), kk=np.ones(idx.size, dtype=np.int64), more=np.ones(idx.size, dtype=bool))
 
-    def next(self, idx, state):
-        r, P, D, hstep, frac, steps, _ = state
-        hh = (frac * hstep)[:, None]
+    def _chord(self, s, sel):
+        """The next Verlet chord of the rays ``sel`` (state ``s``, updated in place)."""
+        r, P, D, kk = s["r"][sel], s["P"][sel], s["D"][sel], s["kk"][sel]
+        hh = (s["frac"][sel] * s["h"][sel])[:, None]
         Ph = verlet.verlet_kick(P, D, hh)
         r_new = verlet.verlet_drift(r, Ph, hh)
         outside = np.any((r_new < self.lo) | (r_new > self.hi), axis=1)
-        if np.any(outside):
-            # cut the chord at the box face: parameter in [0, 1] along r -> r_new
-            chord = r_new[outside] - r[outside]
-            _, tf = grid.ray_box_intersection(self.lo, self.hi, r[outside], chord)
-            r_new[outside] = grid.ray_at(r[outside], chord, np.clip(tf, 0.0, 1.0)[:, None])
         c = r_new - r
-        length = verlet.norm3(c[:, 0], c[:, 1], c[:, 2])
+        piece = verlet.chord_piece(verlet.norm3(c[:, 0], c[:, 1], c[:, 2]), kk)
+        last = piece.copy()
+        m = kk.copy()
+        if np.any(outside):
+            # cut the chord at the box face: parameter in [0, 1] along r -> r_new; the full pieces before the
+            # face, then the one cut there
+            ro, co, ko = r[outside], c[outside], kk[outside]
+            _, tf = grid.ray_box_intersection(self.lo, self.hi, ro, co)
+            tf = np.clip(tf, 0.0, 1.0)
+            r_new[outside] = grid.ray_at(ro, co, tf[:, None])
+            mo = verlet.chord_count(tf, ko).astype(np.int64)
+            b = np.where((mo > 1)[:, None], grid.ray_at(ro, co, verlet.chord_fraction(mo - 1, ko)[:, None]), ro)
+            e = r_new[outside] - b
+            m[outside] = mo
+            last[outside] = verlet.norm3(e[:, 0], e[:, 1], e[:, 2])
         D_new = interpolate_force(self.field, r_new)
         P_new = verlet.verlet_kick(Ph, D_new, hh)
-        steps += 1
-        q = np.where(outside[:, None], Ph, P_new)   # the exit direction if the ray stops here
-        more = ~outside & (steps < self.max_steps)
-        return (r_new, P_new, D_new, hstep, np.ones(idx.size), steps, q), rte.segment_midpoint(r, r_new), length, more
+        s["steps"][sel] += m
+        s["q"][sel] = np.where(outside[:, None], Ph, P_new)   # the exit direction if the ray stops here
+        s["more"][sel] = ~outside & (s["steps"][sel] < self.max_steps)
+        s["a"][sel], s["c"][sel], s["r"][sel], s["P"][sel], s["D"][sel] = r, c, r_new, P_new, D_new
+        s["piece"][sel], s["last"][sel], s["m"][sel], s["j"][sel] = piece, last, m, 0
+        s["frac"][sel], s["kk"][sel] = float(self.k), self.k
+
+    def next(self, idx, state):
+        s = state
+        sel = np.flatnonzero(s["j"] >= s["m"])
+        if sel.size:
+            self._chord(s, sel)
+        j, m, kk, a, c = s["j"], s["m"], s["kk"], s["a"], s["c"]
+        b = np.where((j > 0)[:, None], grid.ray_at(a, c, verlet.chord_fraction(j, kk)[:, None]), a)
+        inner = j + 1 < m
+        e = np.where(inner[:, None], grid.ray_at(a, c, verlet.chord_fraction(j + 1, kk)[:, None]), s["r"])
+        s["j"] = j + 1
+        return s, rte.segment_midpoint(b, e), np.where(inner, s["piece"], s["last"]), (s["j"] < m) | s["more"]
 
     @staticmethod
     def keep(state, mask):
-        r, P, D, hstep, frac, steps, _ = state
-        return r[mask], P[mask], D[mask], hstep[mask], frac[mask], steps, None
+        return {key: v[mask] for key, v in state.items()}
 
     def finish(self, idx, state, mask):
         if np.any(mask):
-            r, q = state[0][mask], state[6][mask]
+            r, q = state["r"][mask], state["q"][mask]
             self.exit_p[idx[mask]] = r
             self.exit_d[idx[mask]] = np.stack(verlet.unit3(q[:, 0], q[:, 1], q[:, 2]), axis=1)
 
@@ -268,7 +296,7 @@ class BentSteps:
 def march_refractive(medium: Medium, field, origins, directions, *, step_fraction: float = DEFAULT_STEP_FRACTION,
                      jitter: bool = True, seed=0, offsets=None, background=None,
                      t_min_transmittance: float = 0.0, max_steps: int | None = None, return_exit: bool = True,
-                     backend: str = DEFAULT_BACKEND):
+                     backend: str = DEFAULT_BACKEND, chord_samples: int = DEFAULT_CHORD_SAMPLES):
     """March rays through an absorbing-emitting medium along paths bent by the refractive index.
 
     Scheme (module docstring): rays go straight to the grid's box, then velocity-Verlet steps of
@@ -289,7 +317,10 @@ def march_refractive(medium: Medium, field, origins, directions, *, step_fractio
     step_fraction, jitter, seed, offsets, background, t_min_transmittance
         As :func:`flamespec.transport.march_numpy.march_numpy`.
     max_steps : int, optional
-        Safety cap on steps per ray (default 50 x box diagonal / ds); rays hitting it stop where they are.
+        Safety cap on samples per ray (default 50 x box diagonal / ds); rays hitting it stop where they are.
+    chord_samples : int
+        Samples per velocity-Verlet chord, ``k`` >= 1 (the force D looked up once per ``k`` samples; the path is
+        the Verlet polygon of step ``k h``, second order in it); default :data:`flamespec.transport.options.DEFAULT_CHORD_SAMPLES`.
     return_exit : bool
         Also return the exit points and directions.
     backend : {"auto", "numpy", "numba"}
@@ -331,6 +362,9 @@ def march_refractive(medium: Medium, field, origins, directions, *, step_fractio
         max_steps = int(50 * np.linalg.norm(g.extent) / ds) + 10
 
     t0, t1 = g.ray_box(o, d)
+    k = int(chord_samples)
+    if k != chord_samples or k < 1:
+        raise ValidationError(f"chord_samples must be an integer >= 1, got {chord_samples}")
 
     if resolve_backend(backend) == "numba":
         try:
@@ -339,11 +373,11 @@ def march_refractive(medium: Medium, field, origins, directions, *, step_fractio
             march_refractive_numba = None
         if march_refractive_numba is not None:
             L, Tacc, exit_p, exit_d = march_refractive_numba(medium, field, o, d, t0, t1, u, ds, bg, t_min,
-                                                             int(max_steps))
+                                                             int(max_steps), chord_samples=k)
             if return_exit:
                 return L, Tacc, exit_p, exit_d
             return L, Tacc
-    stepper = BentSteps(field, o, d, t0, t1, u, ds, max_steps)
+    stepper = BentSteps(field, o, d, t0, t1, u, ds, max_steps, k)
     op = RTEUpdate(medium, n_rays, t_min)
     walk(stepper, op)
     L = rte.add_background(op.L, op.T, bg)

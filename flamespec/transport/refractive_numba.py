@@ -5,12 +5,15 @@ The one traversal of :mod:`flamespec.transport.walk_numba` with the ``bent`` ste
 reference advances all rays together, step by step; here each ray runs its own loop, parallel over rays):
 
 * start at the box entry ``r = o + t_near d`` with ``P = n(r) d``, ``D = D(r)`` and the parameter step
-  ``h = ds / n(r)``; the first step is ``u h`` (per-ray jitter), the others ``h``;
+  ``h = ds / n(r)``; the first step is ``u h`` (per-ray jitter), the others ``k h`` (``k = chord_samples``);
 * velocity Verlet (Sharma, Kumar & Ghatak 1982; Verlet 1967; :mod:`flamespec.transport.verlet`);
 * a chord ``r -> r'`` leaving the box is cut at the box face (the slab test
   :func:`flamespec.transport.grid.slab_axis`; Williams et al. 2005), and the ray exits along ``P_half``;
-* on each chord the segment update of P&P eq. 3 with the coefficients at the chord's midpoint and the chord's
-  length (the per-segment operations of the straight marcher).
+* on each of a chord's ``k`` pieces the segment update of P&P eq. 3 with the coefficients at the piece's
+  midpoint and its length (the per-segment operations of the straight marcher);
+* without early termination the samples go 8 at a time through the vectorised lane loops of
+  :mod:`flamespec.transport.walk_batch` (a batch spanning chords), as in the straight march: the same pieces and
+  formulas, equal to the generic walk to rounding.
 
 The interface (validation, step, offsets, background, box entry, step cap) stays in
 :func:`~flamespec.transport.refractive.march_refractive`, which calls :func:`march_refractive_numba`.
@@ -21,12 +24,13 @@ from __future__ import annotations
 import numpy as np
 
 from flamespec.transport.march_numba import medium_arguments, operation_arguments, run_walk, use_parallel
+from flamespec.transport.options import DEFAULT_CHORD_SAMPLES
 
 __all__ = ["march_refractive_numba"]
 
 
 def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min: float, max_steps: int,
-                           parallel=None, kernels=None):
+                           parallel=None, kernels=None, chord_samples: int = DEFAULT_CHORD_SAMPLES, batched=None):
     """The bent-ray march of :func:`flamespec.transport.refractive.march_refractive` for prepared inputs.
 
     Parameters
@@ -47,7 +51,14 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
     t_min : float
         Early-termination threshold (0 = never).
     max_steps : int
-        Steps per ray at most.
+        Samples per ray at most.
+    chord_samples : int
+        Samples per velocity-Verlet chord (:mod:`flamespec.transport.walk_bent`; 1: a chord per sample).
+    batched : bool or None
+        The block walk of :mod:`flamespec.transport.walk_batch` (samples 8 at a time, a batch spanning chords);
+        None (default): batched without early termination (``t_min == 0``), serial and parallel walks alike (one
+        kernel per mode), the generic walk with it (a batch would then hold one chord, so that a ray stopped
+        inside it records the chord it stopped in).
     parallel : bool, optional
         Parallel over rays; None = :func:`flamespec.transport.march_numba.use_parallel` decides.
     kernels : flamespec.transport.kernels.Factory, optional
@@ -70,9 +81,11 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
     dummy = np.zeros(1)
     step = (g.bounds_max, np.ascontiguousarray(field.n, dtype=np.float64)[..., None],
             np.ascontiguousarray(field.force, dtype=np.float64), dummy, dummy, dummy, dummy, dummy,
-            int(max_steps), 0, 0, 0.0, 0.0)
+            int(max_steps), int(chord_samples), int(t_min == 0.0), 0.0, 0.0)
     nC = medium.n_channels
     op = operation_arguments(nC, t_min=t_min)
+    if batched is None:
+        batched = t_min == 0.0
     L, T, x = run_walk("bent", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 6,
-                       parallel=use_parallel(o.shape[0], parallel), xyz=nC == 3, kernels=kernels)
+                       parallel=use_parallel(o.shape[0], parallel), xyz=nC == 3, kernels=kernels, batched=batched)
     return L, T, np.ascontiguousarray(x[:, :3]), np.ascontiguousarray(x[:, 3:])

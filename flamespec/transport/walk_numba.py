@@ -10,7 +10,8 @@ steppers
     ``straight`` -- the segments of :func:`~flamespec.transport.rte.segment_end` over ``[t0, t1]`` (straight,
     shadow/interval and scattering rays), with optional two-level empty-space skipping
     (:mod:`flamespec.transport.majorant`); ``bent`` -- velocity-Verlet chords (:mod:`flamespec.transport.verlet`)
-    cut at the box by the slab test (:func:`flamespec.transport.grid.slab_axis`).
+    cut at the box by the slab test (:func:`flamespec.transport.grid.slab_axis`), each sampled at
+    ``chord_samples`` pieces (:mod:`flamespec.transport.walk_bent`).
 operations
     ``xyz`` -- three channels in registers, :func:`~flamespec.transport.rte.segment_update_thin`; with the
     ``straight`` stepper the block walk is :func:`flamespec.transport.walk_batch.walk_xyz_block` (the same
@@ -31,15 +32,15 @@ import numpy as np
 from numba import prange
 
 from flamespec.transport.fastexp import FASTMATH, exp_phi_fast
-from flamespec.transport.grid import ray_at, slab_axis
-from flamespec.transport.interp import (axis_cell, mix, mix_bound, node_pair, node_sum, node_weights, table_interval, trilinear,
-                                       upper_node, voxel_coordinate)
+from flamespec.transport.grid import ray_at
+from flamespec.transport.interp import (mix, mix_bound, node_pair, node_sum, node_weights, table_interval, trilinear,
+                                       upper_node)
 from flamespec.transport.kernels import Spec, default_factory
 from flamespec.transport.majorant import block_exit, block_of, skip_to
 from flamespec.transport.rte import (add_background, is_short, is_thin, segment_end, segment_midpoint, segment_update,
                                     segment_update_optical, segment_update_short, segment_update_thin)
-from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
 from flamespec.transport.walk_batch import MAX_LANE_ABSORBERS, channel_lanes, walk_channels_block, walk_xyz_block
+from flamespec.transport.walk_bent import bent_fill, bent_finish, bent_next, bent_start, field_value, lower_cell
 
 __all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "MAX_LANE_ABSORBERS", "walk_kernel"]
 
@@ -116,32 +117,11 @@ def _scratch(F, n_channels):
     return np.empty((nF, 8)), np.empty(nF - 1), np.empty(n_channels), np.empty(n_channels), np.empty(n_channels)
 
 
-def _lower_cell(px, py, pz, lo, inv_h, nx, ny, nz):
-    """Lower nodes and fractions of the interpolation cell of a point (:func:`flamespec.transport.interp.grid_cells`
-    for one point, without the upper nodes)."""
-    ix, fx = axis_cell(voxel_coordinate(px, lo[0], inv_h[0]), nx)
-    iy, fy = axis_cell(voxel_coordinate(py, lo[1], inv_h[1]), ny)
-    iz, fz = axis_cell(voxel_coordinate(pz, lo[2], inv_h[2]), nz)
-    return int(ix), int(iy), int(iz), fx, fy, fz
-
-
-def _cell(px, py, pz, lo, inv_h, nx, ny, nz):
-    """Interpolation cell of a point (:func:`flamespec.transport.interp.grid_cells` for one point)."""
-    i0, j0, k0, fx, fy, fz = _lower_cell(px, py, pz, lo, inv_h, nx, ny, nz)
-    return i0, upper_node(i0, nx), j0, upper_node(j0, ny), k0, upper_node(k0, nz), fx, fy, fz
-
-
-def _field(A, q, i0, i1, j0, j1, k0, k1, fx, fy, fz):
-    """Trilinear component ``q`` of a (nx, ny, nz, nq) field (:func:`flamespec.transport.interp.trilinear_field`)."""
-    return trilinear(A[i0, j0, k0, q], A[i1, j0, k0, q], A[i0, j1, k0, q], A[i1, j1, k0, q],
-                     A[i0, j0, k1, q], A[i1, j0, k1, q], A[i0, j1, k1, q], A[i1, j1, k1, q], fx, fy, fz)
-
-
 def _sample(last_cell, cc, wa, px, py, pz, lo, inv_h, F, tg, tdi, tkind, torig, tinv):
     """Temperature, table interval and absorber weights (into ``wa``) at a point
     (:func:`flamespec.transport.medium.coefficients_at`); corners re-read only when the cell changes."""
     nx, ny, nz, nF = F.shape
-    i0, j0, k0, fx, fy, fz = _lower_cell(px, py, pz, lo, inv_h, nx, ny, nz)
+    i0, j0, k0, fx, fy, fz = lower_cell(px, py, pz, lo, inv_h, nx, ny, nz)
     cell = (i0 * ny + j0) * nz + k0
     if cell != last_cell:
         i1 = upper_node(i0, nx)
@@ -238,83 +218,6 @@ def _straight_finish(st, r, out_x):
     out_x[r, 0] = st[6]
 
 
-def _bent_start(r, o, d, t0, t1, u, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6, _a7, _a8, max_steps, _i2, _i3,
-                _f1, _f2):
-    """State ``(r, P, D, h, frac, steps, q)`` of a bent ray entering the box at ``o + t0 d`` (P = n d)."""
-    nx, ny, nz = nfield.shape[0], nfield.shape[1], nfield.shape[2]
-    if t1[r] > t0[r]:
-        rx = ray_at(o[r, 0], d[r, 0], t0[r])
-        ry = ray_at(o[r, 1], d[r, 1], t0[r])
-        rz = ray_at(o[r, 2], d[r, 2], t0[r])
-        i0, i1, j0, j1, k0, k1, fx, fy, fz = _cell(rx, ry, rz, lo, inv_h, nx, ny, nz)
-        nr = _field(nfield, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-        Px = optical_direction(nr, d[r, 0])
-        Py = optical_direction(nr, d[r, 1])
-        Pz = optical_direction(nr, d[r, 2])
-        return (rx, ry, rz, Px, Py, Pz, _field(force, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz),
-                _field(force, 1, i0, i1, j0, j1, k0, k1, fx, fy, fz),
-                _field(force, 2, i0, i1, j0, j1, k0, k1, fx, fy, fz), parameter_step(ds, nr), u[r], 0,
-                Px, Py, Pz), True
-    return (o[r, 0], o[r, 1], o[r, 2], d[r, 0], d[r, 1], d[r, 2], 0.0, 0.0, 0.0, 0.0, 0.0, 0,
-            d[r, 0], d[r, 1], d[r, 2]), False
-
-
-def _bent_next(st, r, o, d, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6, _a7, _a8, max_steps, _i2, _i3, _f1, _f2):
-    """One velocity-Verlet chord (the first of ``u h``), cut at the box face when it leaves the box."""
-    rx, ry, rz, Px, Py, Pz, Dx, Dy, Dz, hstep, frac, steps, qx, qy, qz = st
-    nx, ny, nz = force.shape[0], force.shape[1], force.shape[2]
-    hh = frac * hstep
-    Phx = verlet_kick(Px, Dx, hh)
-    Phy = verlet_kick(Py, Dy, hh)
-    Phz = verlet_kick(Pz, Dz, hh)
-    ex = verlet_drift(rx, Phx, hh)
-    ey = verlet_drift(ry, Phy, hh)
-    ez = verlet_drift(rz, Phz, hh)
-    outside = ex < lo[0] or ex > hi[0] or ey < lo[1] or ey > hi[1] or ez < lo[2] or ez > hi[2]
-    if outside:
-        cx = ex - rx
-        cy = ey - ry
-        cz = ez - rz
-        tx = slab_axis(rx, cx, lo[0], hi[0])[1]
-        ty = slab_axis(ry, cy, lo[1], hi[1])[1]
-        tz = slab_axis(rz, cz, lo[2], hi[2])[1]
-        tf = min(max(min(min(tx, ty), tz), 0.0), 1.0)
-        ex = ray_at(rx, cx, tf)
-        ey = ray_at(ry, cy, tf)
-        ez = ray_at(rz, cz, tf)
-    length = norm3(ex - rx, ey - ry, ez - rz)
-    mx = segment_midpoint(rx, ex)
-    my = segment_midpoint(ry, ey)
-    mz = segment_midpoint(rz, ez)
-    i0, i1, j0, j1, k0, k1, fx, fy, fz = _cell(ex, ey, ez, lo, inv_h, nx, ny, nz)
-    Dx = _field(force, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-    Dy = _field(force, 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-    Dz = _field(force, 2, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-    Px = verlet_kick(Phx, Dx, hh)
-    Py = verlet_kick(Phy, Dy, hh)
-    Pz = verlet_kick(Phz, Dz, hh)
-    steps += 1
-    if outside:
-        qx, qy, qz = Phx, Phy, Phz   # the ray leaves along P_half
-    else:
-        qx, qy, qz = Px, Py, Pz
-    st = (ex, ey, ez, Px, Py, Pz, Dx, Dy, Dz, hstep, 1.0, steps, qx, qy, qz)
-    return st, True, mx, my, mz, length, (not outside) and steps < max_steps
-
-
-def _bent_finish(st, r, out_x):
-    """Exit point and unit exit direction (the origin and input direction of a ray that missed the box)."""
-    out_x[r, 0] = st[0]
-    out_x[r, 1] = st[1]
-    out_x[r, 2] = st[2]
-    qx, qy, qz = st[12], st[13], st[14]
-    if st[11] > 0:
-        qx, qy, qz = unit3(qx, qy, qz)
-    out_x[r, 3] = qx
-    out_x[r, 4] = qy
-    out_x[r, 5] = qz
-
-
 # ----------------------------------------------------------------------------------------------------------
 # per-segment operations: the RTE update of P&P eq. 3
 # ----------------------------------------------------------------------------------------------------------
@@ -374,7 +277,7 @@ def _channels_segment(acc, mx, my, mz, seg, lo, inv_h, F, tg, tdi, tkind, torig,
         ws = 1.0
         if has_w:
             i0, j0, k0, fx, fy, fz = cell
-            ws = _field(W, 0, i0, upper_node(i0, W.shape[0]), j0, upper_node(j0, W.shape[1]), k0,
+            ws = field_value(W, 0, i0, upper_node(i0, W.shape[0]), j0, upper_node(j0, W.shape[1]), k0,
                         upper_node(k0, W.shape[2]), fx, fy, fz)
     n_open = _channels_update(ktab, etab, kb, wa, it, ft, seg, kap, jj, L, Tc, t_min, sig, ws, emission)
     return (last,), n_open > 0
@@ -484,7 +387,9 @@ def _channels_finish(acc, L, Tc, bg):
 # the kernels
 # ----------------------------------------------------------------------------------------------------------
 STEPPERS = {"straight": (_straight_start, _straight_next, _straight_finish),
-            "bent": (_bent_start, _bent_next, _bent_finish)}
+            "bent": (bent_start, bent_next, bent_finish)}
+#: The steppers' fill of a batch (:mod:`flamespec.transport.walk_batch`): further segments of the same block or chord.
+FILLS = {"straight": _straight_fill, "bent": bent_fill}
 OPERATIONS = {"xyz": (_xyz_start, _xyz_segment, _xyz_finish),
               "channels": (_channels_start, _channels_segment, _channels_finish)}
 #: The walk of a block of rays: one function with the stepper, the operation and the formulas inlined in numba
@@ -503,12 +408,12 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
     """The compiled walk for a stepper (``"straight"``, ``"bent"``) and an operation (``"xyz"``,
     ``"channels"``), parallel over blocks of rays or serial (``nogil``, for the path tracer's worker threads).
 
-    ``batched`` (straight stepper only): the block walk of :mod:`flamespec.transport.walk_batch` (samples in
-    vectorised batches; for ``channels`` only without extra extinction and with at most
+    ``batched``: the block walk of :mod:`flamespec.transport.walk_batch` (samples in vectorised batches, filled
+    by the stepper's ``FILLS`` entry; for ``channels`` only without extra extinction and with at most
     ``MAX_LANE_ABSORBERS`` absorbers, which the caller checks); False: the generic one.
     ``factory`` (a :class:`flamespec.transport.kernels.Factory`) defaults to the process-wide cached one."""
     f = default_factory() if factory is None else factory
-    batched = bool(batched) and stepper == "straight"
+    batched = bool(batched)
     key = (stepper, operation, bool(parallel), id(f), batched)
     kern = _KERNELS.get(key)
     if kern is None or kern[0] is not f:
@@ -518,7 +423,7 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
                   "_op_segment": o_segment, "_op_finish": o_finish}
         block = _walk_block
         if batched:   # samples in batches, vectorised (walk_batch)
-            rebind["_step_fill"] = _straight_fill
+            rebind["_step_fill"] = FILLS[stepper]
             block = walk_xyz_block if operation == "xyz" else walk_channels_block
             rebind["_op_lanes"] = Spec(channel_lanes.fn, rebind={"_op_update": _channels_update_py},
                                        **channel_lanes.options)

@@ -181,7 +181,7 @@ def _functions(path, only_class=None):
 
 
 @pytest.mark.parametrize("module, only_class", [("walk_numba.py", None), ("walk_batch.py", None), ("walk.py", None),
-                                                ("refractive.py", "BentSteps")])
+                                                ("walk_bent.py", None), ("refractive.py", "BentSteps")])
 def test_traversal_bodies_hold_no_physics_arithmetic(module, only_class):
     fns = _functions(TRANSPORT / module, only_class)
     assert len(fns) >= 3
@@ -208,13 +208,16 @@ def test_kernels_come_only_from_the_factory():
 
 def test_kernel_pieces_call_shared_formulas():
     """The formulas the walk calls are the very functions of the shared modules."""
-    from flamespec.transport import walk_numba
+    from flamespec.transport import walk_bent, walk_numba
 
     for name, mod in (("segment_end", rte), ("segment_midpoint", rte), ("segment_update", rte),
-                      ("segment_update_thin", rte), ("add_background", rte), ("axis_cell", interp),
-                      ("trilinear", interp), ("mix", interp), ("table_interval", interp), ("slab_axis", grid),
-                      ("ray_at", grid), ("verlet_kick", verlet), ("verlet_drift", verlet), ("norm3", verlet)):
+                      ("segment_update_thin", rte), ("add_background", rte), ("trilinear", interp), ("mix", interp),
+                      ("table_interval", interp), ("ray_at", grid)):
         assert getattr(walk_numba, name) is getattr(mod, name), name
+    for name, mod in (("axis_cell", interp), ("trilinear", interp), ("slab_axis", grid), ("ray_at", grid),
+                      ("segment_midpoint", rte), ("verlet_kick", verlet), ("verlet_drift", verlet), ("norm3", verlet),
+                      ("chord_count", verlet), ("chord_fraction", verlet), ("chord_piece", verlet)):
+        assert getattr(walk_bent, name) is getattr(mod, name), name
     assert walk_numba.segment_update_vec.fn is rte.segment_update
     assert walk_numba.segment_update_xyz.fn is rte.segment_update_thin
     src = inspect.getsource(walk)
