@@ -24,8 +24,10 @@ __all__ = ["BACKENDS", "DEFAULT_BACKEND", "DEFAULT_STEP_FRACTION", "STEP_FRACTIO
 #: March step as a fraction of the smallest voxel edge (P&P §5 march the grid at about half a voxel).
 DEFAULT_STEP_FRACTION = 0.5
 #: Samples per velocity-Verlet chord of the bent march (:func:`flamespec.transport.refractive.march_refractive`;
-#: 1: one chord, one force lookup per sample).
-DEFAULT_CHORD_SAMPLES = 1
+#: 1: one chord, one force lookup per sample).  Chosen from benchmarks/results/refraction_chords.md (candle and pool
+#: fire at 64, 128^2 rays): image error <= 2e-5 relative L2 against 1 (the default step's own step-size error is
+#: 2.6e-2), exit directions within 6e-5 rad; the march x1.45 faster than with 1.
+DEFAULT_CHORD_SAMPLES = 4
 #: Accepted step fractions: below 1e-3 a 256^3 grid needs > 5e5 steps per ray; above 4 a step skips 4 voxels.
 STEP_FRACTION_RANGE = (1e-3, 4.0)
 

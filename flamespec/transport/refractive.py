@@ -23,9 +23,13 @@ system.)  The step ``h = ds / n(entry)`` makes the chord length ``|r' - r| ~ ds`
 the update is ``P' = P`` exactly and the ray is straight.
 
 The radiative transfer along the bent ray uses the same segment update as the straight marcher
-(:func:`flamespec.transport.rte.segment_update`, P&P eq. 3 of the paper) on each chord ``r -> r'`` with the
-coefficients (:func:`flamespec.transport.medium.coefficients_at`) at the chord's midpoint and the chord's
-length as ``ds``.  A ray leaving the grid's box continues in a straight line from its exit point along its
+(:func:`flamespec.transport.rte.segment_update`, P&P eq. 3 of the paper) on each piece of a chord ``r -> r'``
+with the coefficients (:func:`flamespec.transport.medium.coefficients_at`) at the piece's midpoint and its
+length as ``ds``.  A chord of ``k h`` (``chord_samples = k``) has ``k`` pieces of ~ds: the RTE samples keep the
+step ds while D is looked up once per ``k`` samples, and the path is the Verlet polygon of step ``k h`` (error
+O((k h)^2); the default ``k = 4`` was chosen from the error rows of benchmarks/results/refraction_chords.md:
+image error <= 2e-5 relative L2 on the candle and the pool fire at resolution 64, three orders below the
+step-size error of the default step, exit directions within 6e-5 rad of the ``k = 1`` march).  A ray leaving the grid's box continues in a straight line from its exit point along its
 exit direction (``return_exit=True`` hands them to the caller: background, geometry).
 
 Grid quantities
@@ -249,12 +253,14 @@ class BentSteps:
         piece = verlet.chord_piece(verlet.norm3(c[:, 0], c[:, 1], c[:, 2]), kk)
         last = piece.copy()
         m = kk.copy()
+        tfh = hh.copy()
         if np.any(outside):
             # cut the chord at the box face: parameter in [0, 1] along r -> r_new; the full pieces before the
             # face, then the one cut there
             ro, co, ko = r[outside], c[outside], kk[outside]
             _, tf = grid.ray_box_intersection(self.lo, self.hi, ro, co)
             tf = np.clip(tf, 0.0, 1.0)
+            tfh[outside] = tf[:, None] * hh[outside]
             r_new[outside] = grid.ray_at(ro, co, tf[:, None])
             mo = verlet.chord_count(tf, ko).astype(np.int64)
             b = np.where((mo > 1)[:, None], grid.ray_at(ro, co, verlet.chord_fraction(mo - 1, ko)[:, None]), ro)
@@ -264,7 +270,10 @@ class BentSteps:
         D_new = interpolate_force(self.field, r_new)
         P_new = verlet.verlet_kick(Ph, D_new, hh)
         s["steps"][sel] += m
-        s["q"][sel] = np.where(outside[:, None], Ph, P_new)   # the exit direction if the ray stops here
+        # the exit direction if the ray stops here; a ray leaving the box leaves with the P of a Verlet step of the
+        # cut length (both kicks of that step; the chord itself is the uncut step's, cut at the face)
+        P_cut = verlet.verlet_kick(verlet.verlet_kick(P, D, tfh), D_new, tfh)
+        s["q"][sel] = np.where(outside[:, None], P_cut, P_new)
         s["more"][sel] = ~outside & (s["steps"][sel] < self.max_steps)
         s["a"][sel], s["c"][sel], s["r"][sel], s["P"][sel], s["D"][sel] = r, c, r_new, P_new, D_new
         s["piece"][sel], s["last"][sel], s["m"][sel], s["j"][sel] = piece, last, m, 0
@@ -300,9 +309,10 @@ def march_refractive(medium: Medium, field, origins, directions, *, step_fractio
     """March rays through an absorbing-emitting medium along paths bent by the refractive index.
 
     Scheme (module docstring): rays go straight to the grid's box, then velocity-Verlet steps of
-    ``h = ds / n(entry)`` with ``ds = step_fraction * min(voxel spacing)``, the first one shortened to
-    ``u h`` (per-ray jitter ``u`` in [0, 1), as the straight marcher); on each chord the segment update of
-    P&P eq. 3 with the coefficients at the chord midpoint; the chord that leaves the box is cut at the box face.
+    ``k h``, ``h = ds / n(entry)`` with ``ds = step_fraction * min(voxel spacing)``, the first one of
+    ``u h`` (per-ray jitter ``u`` in [0, 1), as the straight marcher); each chord is cut into ``k`` pieces (the
+    first into one) and on each piece the segment update of P&P eq. 3 with the coefficients at its midpoint; the
+    chord that leaves the box is cut at the box face (its pieces up to the face, the last one cut there).
 
     Parameters
     ----------

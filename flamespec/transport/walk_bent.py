@@ -89,6 +89,8 @@ def _chord(st):
     ey = verlet_drift(ry, Phy, hh)
     ez = verlet_drift(rz, Phz, hh)
     outside = ex < lo[0] or ex > hi[0] or ey < lo[1] or ey > hi[1] or ez < lo[2] or ez > hi[2]
+    P0x, P0y, P0z, D0x, D0y, D0z = Px, Py, Pz, Dx, Dy, Dz
+    tf = 1.0
     cx = ex - rx
     cy = ey - ry
     cz = ez - rz
@@ -122,7 +124,11 @@ def _chord(st):
     Pz = verlet_kick(Phz, Dz, hh)
     steps += m
     if outside:
-        qx, qy, qz = Phx, Phy, Phz   # the ray leaves along P_half
+        # the ray leaves with the P of a Verlet step of the cut length tf hh (both kicks of that step; the chord
+        # itself is the uncut step's, cut at the face)
+        qx = verlet_kick(verlet_kick(P0x, D0x, tf * hh), Dx, tf * hh)
+        qy = verlet_kick(verlet_kick(P0y, D0y, tf * hh), Dy, tf * hh)
+        qz = verlet_kick(verlet_kick(P0z, D0z, tf * hh), Dz, tf * hh)
     else:
         qx, qy, qz = Px, Py, Pz
     return (ex, ey, ez, Px, Py, Pz, Dx, Dy, Dz, hstep, k * 1.0, steps, qx, qy, qz, rx, ry, rz, cx, cy, cz, piece,

@@ -49,6 +49,10 @@ def _midpoint_wrong(a, b):
     return 0.45 * a + 0.55 * b
 
 
+def _chord_fraction_wrong(j, m):
+    return 0.9 * j / m
+
+
 def _slab_wrong(o, d, lo, hi):
     zero = d == 0.0
     safe = _select(zero, 1.0, d)
@@ -62,7 +66,7 @@ def _slab_wrong(o, d, lo, hi):
 
 PERTURBED = [(rte, "phi_series", _phi_series_wrong), (interp, "lerp", _lerp_wrong),
              (verlet, "verlet_kick", _kick_wrong), (rte, "segment_midpoint", _midpoint_wrong),
-             (grid, "slab_axis", _slab_wrong)]
+             (grid, "slab_axis", _slab_wrong), (verlet, "chord_fraction", _chord_fraction_wrong)]
 
 
 def _medium(nC, seed=0):
