@@ -56,9 +56,9 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
         Samples per velocity-Verlet chord (:mod:`flamespec.transport.walk_bent`; 1: a chord per sample).
     batched : bool or None
         The block walk of :mod:`flamespec.transport.walk_batch` (samples 8 at a time, a batch spanning chords);
-        None (default): batched without early termination (``t_min == 0``), serial and parallel walks alike (one
-        kernel per mode), the generic walk with it (a batch would then hold one chord, so that a ray stopped
-        inside it records the chord it stopped in).
+        None (default) or True: batched without early termination (``t_min == 0``), serial and parallel walks
+        alike (one kernel per mode); with termination always the generic walk (a ray stopped inside a batch that
+        spans chords would record a later chord than the one it stopped in).
     parallel : bool, optional
         Parallel over rays; None = :func:`flamespec.transport.march_numba.use_parallel` decides.
     kernels : flamespec.transport.kernels.Factory, optional
@@ -81,11 +81,10 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
     dummy = np.zeros(1)
     step = (g.bounds_max, np.ascontiguousarray(field.n, dtype=np.float64)[..., None],
             np.ascontiguousarray(field.force, dtype=np.float64), dummy, dummy, dummy, dummy, dummy,
-            int(max_steps), int(chord_samples), int(t_min == 0.0), 0.0, 0.0)
+            int(max_steps), int(chord_samples), 0, 0.0, 0.0)
     nC = medium.n_channels
     op = operation_arguments(nC, t_min=t_min)
-    if batched is None:
-        batched = t_min == 0.0
+    batched = (batched is None or batched) and t_min == 0.0
     L, T, x = run_walk("bent", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 6,
                        parallel=use_parallel(o.shape[0], parallel), xyz=nC == 3, kernels=kernels, batched=batched)
     return L, T, np.ascontiguousarray(x[:, :3]), np.ascontiguousarray(x[:, 3:])

@@ -27,7 +27,8 @@ from flamespec.transport.rte import segment_midpoint
 from flamespec.transport.verlet import (chord_count, chord_fraction, chord_piece, norm3, optical_direction,
                                         parameter_step, unit3, verlet_drift, verlet_kick)
 
-__all__ = ["lower_cell", "point_cell", "field_value", "bent_start", "bent_next", "bent_fill", "bent_finish"]
+__all__ = ["lower_cell", "point_cell", "field_value", "bent_start", "bent_next", "bent_next_batch", "bent_fill",
+           "bent_finish"]
 
 
 def lower_cell(px, py, pz, lo, inv_h, nx, ny, nz):
@@ -51,12 +52,11 @@ def field_value(A, q, i0, i1, j0, j1, k0, k1, fx, fy, fz):
                      A[i0, j0, k1, q], A[i1, j0, k1, q], A[i0, j1, k1, q], A[i1, j1, k1, q], fx, fy, fz)
 
 
-def bent_start(r, o, d, t0, t1, u, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6, _a7, _a8, max_steps, k, span,
+def bent_start(r, o, d, t0, t1, u, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6, _a7, _a8, max_steps, k, _i3,
                _f1, _f2):
-    """State of a bent ray entering the box at ``o + t0 d`` (module docstring; ``k`` samples per chord; ``span``:
-    a batch may hold pieces of several chords)."""
+    """State of a bent ray entering the box at ``o + t0 d`` (module docstring; ``k`` samples per chord)."""
     nx, ny, nz = nfield.shape[0], nfield.shape[1], nfield.shape[2]
-    env = (lo, hi, force, inv_h, max_steps, k, span != 0)
+    env = (lo, hi, force, inv_h, max_steps, k)
     if t1[r] > t0[r]:
         rx = ray_at(o[r, 0], d[r, 0], t0[r])
         ry = ray_at(o[r, 1], d[r, 1], t0[r])
@@ -79,7 +79,7 @@ def _chord(st):
     when it leaves the box; its pieces start at 0."""
     rx, ry, rz, Px, Py, Pz, Dx, Dy, Dz, hstep, frac, steps, qx, qy, qz, ax, ay, az, cx, cy, cz, piece, last, j, m, \
         kk, cmore, env = st
-    lo, hi, force, inv_h, max_steps, k, span = env
+    lo, hi, force, inv_h, max_steps, k = env
     nx, ny, nz = force.shape[0], force.shape[1], force.shape[2]
     hh = frac * hstep
     Phx = verlet_kick(Px, Dx, hh)
@@ -169,18 +169,29 @@ def bent_next(st, r, o, d, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6, _a7,
     return st, True, mx, my, mz, length, more
 
 
+def bent_next_batch(st, r, o, d, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6, _a7, _a8, max_steps, k, _i3,
+                    _f1, _f2):
+    """Lane 0 of a batch of the batched walk: the piece :func:`bent_fill` left pending, or at the box entry (no
+    chord yet) a piece of length 0 at the entry point, which changes nothing (the segment update of a length-0
+    segment keeps L and T exactly); the chord is then computed in :func:`bent_fill`, its only call in the batched
+    kernel (inlined once: the kernel compiles faster)."""
+    if st[23] >= st[24]:
+        return st, True, st[0], st[1], st[2], 0.0, True
+    st, mx, my, mz, length, more = _piece(st)
+    return st, True, mx, my, mz, length, more
+
+
 def bent_fill(st, ds, _skip, more, buf, n, width):
     """Further pieces into the lanes ``n, n+1, ... < width`` of the batched walk (:mod:`flamespec.transport.walk_batch`:
-    rows 0-2 midpoint, row 3 length): of the current chord, and of the chords after it when the state allows a batch
-    to span chords (``span``: no early termination, so no ray stops inside a batch; otherwise a batch holds one
-    chord, and a ray that the operation stops inside it records the chord it stopped in).  Returns the state, the
-    lanes filled and whether another piece follows."""
-    span = st[27][6]
-    while more and n < width:
+    rows 0-2 midpoint, row 3 length), across chords; a chord used up is followed at once by the next one, so the
+    next batch's lane 0 (:func:`bent_next_batch`) finds a piece pending.  Only without early termination: a batch
+    spans chords, so a ray stopped inside it would record a later chord than the one it stopped in.  Returns the
+    state, the lanes filled and whether another piece follows."""
+    while more:
         if st[23] >= st[24]:
-            if not span:
-                break
             st = _chord(st)
+        if n >= width:
+            break
         st, mx, my, mz, length, more = _piece(st)
         buf[0, n] = mx
         buf[1, n] = my

@@ -40,7 +40,8 @@ from flamespec.transport.majorant import block_exit, block_of, skip_to
 from flamespec.transport.rte import (add_background, is_short, is_thin, segment_end, segment_midpoint, segment_update,
                                     segment_update_optical, segment_update_short, segment_update_thin)
 from flamespec.transport.walk_batch import MAX_LANE_ABSORBERS, channel_lanes, walk_channels_block, walk_xyz_block
-from flamespec.transport.walk_bent import bent_fill, bent_finish, bent_next, bent_start, field_value, lower_cell
+from flamespec.transport.walk_bent import (bent_fill, bent_finish, bent_next, bent_next_batch, bent_start, field_value,
+                                          lower_cell)
 
 __all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "MAX_LANE_ABSORBERS", "walk_kernel"]
 
@@ -388,8 +389,8 @@ def _channels_finish(acc, L, Tc, bg):
 # ----------------------------------------------------------------------------------------------------------
 STEPPERS = {"straight": (_straight_start, _straight_next, _straight_finish),
             "bent": (bent_start, bent_next, bent_finish)}
-#: The steppers' fill of a batch (:mod:`flamespec.transport.walk_batch`): further segments of the same block or chord.
-FILLS = {"straight": _straight_fill, "bent": bent_fill}
+#: The steppers' first segment and fill of a batch in the batched walk (:mod:`flamespec.transport.walk_batch`).
+BATCH_STEPS = {"straight": (_straight_next, _straight_fill), "bent": (bent_next_batch, bent_fill)}
 OPERATIONS = {"xyz": (_xyz_start, _xyz_segment, _xyz_finish),
               "channels": (_channels_start, _channels_segment, _channels_finish)}
 #: The walk of a block of rays: one function with the stepper, the operation and the formulas inlined in numba
@@ -409,7 +410,7 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
     ``"channels"``), parallel over blocks of rays or serial (``nogil``, for the path tracer's worker threads).
 
     ``batched``: the block walk of :mod:`flamespec.transport.walk_batch` (samples in vectorised batches, filled
-    by the stepper's ``FILLS`` entry; for ``channels`` only without extra extinction and with at most
+    by the stepper's ``BATCH_STEPS`` entries; for ``channels`` only without extra extinction and with at most
     ``MAX_LANE_ABSORBERS`` absorbers, which the caller checks); False: the generic one.
     ``factory`` (a :class:`flamespec.transport.kernels.Factory`) defaults to the process-wide cached one."""
     f = default_factory() if factory is None else factory
@@ -423,7 +424,7 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
                   "_op_segment": o_segment, "_op_finish": o_finish}
         block = _walk_block
         if batched:   # samples in batches, vectorised (walk_batch)
-            rebind["_step_fill"] = FILLS[stepper]
+            rebind["_step_next"], rebind["_step_fill"] = BATCH_STEPS[stepper]
             block = walk_xyz_block if operation == "xyz" else walk_channels_block
             rebind["_op_lanes"] = Spec(channel_lanes.fn, rebind={"_op_update": _channels_update_py},
                                        **channel_lanes.options)
