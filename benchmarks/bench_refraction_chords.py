@@ -8,9 +8,9 @@ looked up once per ``k`` samples and the path is the Verlet polygon of step ``k 
 Error rows (per flame, mode XYZ, n - 1 exaggerated x1 and x30): against the ds-chord reference (k = 1, the march
 before this option), the exit direction error [rad] (max and rms over the rays that cross the box; beside it the
 largest deflection itself), the exit point error [voxel], and the image (radiance) error: relative L2 over the
-three channels and max abs / peak.  For scale: the same against a 1/8-voxel-chord reference (k = 1,
-step_fraction 1/16, same ray step for the RTE is not possible, so only the exit direction and point), and the
-image change that refraction itself makes (bent k = 1 against the straight march).
+three channels and max abs / peak.  For scale: the exit direction and point against a fine reference (k = 1 at
+step_fraction 1/16; its RTE samples differ, so its image is not compared), and the image change that refraction
+itself makes (bent k = 1 against the straight march).
 
 Timing: ``candle`` / ``pool-fire`` at resolution 64, 128^2 rays, XYZ and 40 bins, 2 threads; the default straight
 march (``march_numba`` defaults: batched, skipping, termination at 1e-6) and the bent march at k = 1, 2, 4, 8 (and

@@ -143,7 +143,8 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     nC = med[8].shape[2]
     # samples in vectorised batches (walk_batch): parallel straight walks in XYZ, and with channels without
     # extra extinction and with at most MAX_LANE_ABSORBERS absorbers; the serial walks (the path tracer's
-    # small batches) keep the generic kernel, so a cold start compiles no extra kernel
+    # small batches) keep the generic kernel, so a cold start compiles no extra kernel (batched=None; the bent
+    # march passes its own choice: batched in serial and parallel walks alike, refractive_numba)
     if batched is None:
         batched = parallel
     batched = batched and (xyz or (not op[2] and med[2].shape[3] - 1 <= MAX_LANE_ABSORBERS))
