@@ -371,7 +371,6 @@ def march_refractive(medium: Medium, field, origins, directions, *, step_fractio
     if max_steps is None:
         max_steps = int(50 * np.linalg.norm(g.extent) / ds) + 10
 
-    t0, t1 = g.ray_box(o, d)
     k = int(chord_samples)
     if k != chord_samples or k < 1:
         raise ValidationError(f"chord_samples must be an integer >= 1, got {chord_samples}")
@@ -382,11 +381,12 @@ def march_refractive(medium: Medium, field, origins, directions, *, step_fractio
         except ImportError:
             march_refractive_numba = None
         if march_refractive_numba is not None:
-            L, Tacc, exit_p, exit_d = march_refractive_numba(medium, field, o, d, t0, t1, u, ds, bg, t_min,
+            L, Tacc, exit_p, exit_d = march_refractive_numba(medium, field, o, d, None, None, u, ds, bg, t_min,
                                                              int(max_steps), chord_samples=k)
             if return_exit:
                 return L, Tacc, exit_p, exit_d
             return L, Tacc
+    t0, t1 = g.ray_box(o, d)
     stepper = BentSteps(field, o, d, t0, t1, u, ds, max_steps, k)
     op = RTEUpdate(medium, n_rays, t_min)
     walk(stepper, op)

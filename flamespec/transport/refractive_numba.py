@@ -40,8 +40,9 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
         On the medium's grid (checked by the caller).
     o, d : ndarray, shape (N, 3)
         Validated ray origins [m] and unit directions.
-    t0, t1 : ndarray, shape (N,)
-        Box entry and exit parameters of the straight rays [m] (no march where ``t1 <= t0``).
+    t0, t1 : ndarray, shape (N,), or None
+        Box entry and exit parameters of the straight rays [m] (no march where ``t1 <= t0``); None: computed here
+        (``grid.ray_box``; the straight march's compiled box test and ray order would serve here as well).
     u : ndarray, shape (N,)
         Jitter offsets in [0, 1).
     ds : float
@@ -85,6 +86,8 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
     nC = medium.n_channels
     op = operation_arguments(nC, t_min=t_min)
     batched = (batched is None or batched) and t_min == 0.0
+    if t0 is None or t1 is None:
+        t0, t1 = g.ray_box(o, d)
     L, T, x = run_walk("bent", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 6,
                        parallel=use_parallel(o.shape[0], parallel), xyz=nC == 3, kernels=kernels, batched=batched)
     return L, T, np.ascontiguousarray(x[:, :3]), np.ascontiguousarray(x[:, 3:])
