@@ -2,18 +2,23 @@
 
 The compiled form of :class:`flamespec.transport.refractive.BentSteps` (same chords, same formulas, ray by ray):
 a ray enters the box at ``o + t0 d`` with ``P = n d``, ``D = D(r)`` and the parameter step ``h = ds / n``; the first
-chord is ``u h`` (per-ray jitter), the others ``k h`` (``k`` = ``chord_samples``, 1 by default), each advanced by
-velocity Verlet (:mod:`flamespec.transport.verlet`; Verlet 1967, Sharma, Kumar & Ghatak 1982) with one trilinear
-lookup of the force ``D = n grad n`` at its end.  A chord leaving the box is cut at the face (slab test,
-:func:`flamespec.transport.grid.slab_axis`) and the ray leaves along ``P_half``.  The RTE samples a chord of ``k``
-samples at ``k`` equal pieces (:func:`flamespec.transport.verlet.chord_count`; a cut chord at
-``ceil(tf k)``), each at its midpoint: the samples keep the spacing ``~ds`` while the force is looked up once per
-``k`` of them.  ``k = 1`` is the march of one chord per sample.
+chord is ``u h`` (per-ray jitter), the others ``k h`` (``k`` = ``chord_samples``,
+:data:`flamespec.transport.options.DEFAULT_CHORD_SAMPLES`), each advanced by velocity Verlet
+(:mod:`flamespec.transport.verlet`; Verlet 1967, Sharma, Kumar & Ghatak 1982) with one trilinear lookup of the force
+``D = n grad n`` at its end.  The RTE samples a chord of ``k h`` at ``k`` equal pieces, each at its midpoint: the
+samples keep the spacing ``~ds`` while the force is looked up once per ``k`` of them (``k = 1``: one chord per
+sample).  A chord leaving the box is cut at the face (slab test, :func:`flamespec.transport.grid.slab_axis`): its
+full pieces before the face, then one cut there (:func:`flamespec.transport.verlet.chord_count`, as the straight
+march cuts its last segment at the box exit); the ray leaves with the ``P`` of the Verlet step of the cut length
+(both kicks of ``tf h``; second order in the chord, as the path).
 
-The state of a ray is its Verlet point ``r`` (the end of the current chord), ``P``, ``D``, ``h``, the next step's
+The state of a ray is its Verlet point ``r`` (the end of the current chord), ``P``, ``D``, ``h``, the step's
 factor, the samples taken, the exit direction ``q``, the chord's start ``a`` and (uncut) vector ``c``, the piece
-length and that of the last piece, the next piece ``j`` of ``m``, the pieces of a full chord and whether another chord follows.  A ray stopped by
-the operation (early termination) records ``r`` and ``q`` of the chord it stopped in.
+length and that of the last piece, the next piece ``j`` of ``m``, the pieces of a full chord, whether another chord
+follows, and the arrays the chord needs (so :func:`bent_fill` can step on).  The generic walk takes a piece per
+:func:`bent_next`; the batched walk (:mod:`flamespec.transport.walk_batch`) takes lane 0 by :func:`bent_next_batch`
+and the other lanes by :func:`bent_fill`, across chords (only without early termination).  A ray stopped by the
+operation (early termination, generic walk) records ``r`` and ``q`` of the chord it stopped in.
 
 Also the point-cell helpers of the walks (:func:`lower_cell`, :func:`point_cell`, :func:`field_value`).  Nothing
 here computes physics itself (``tests/transport/test_one_copy.py`` checks the bodies).
