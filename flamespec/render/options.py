@@ -24,7 +24,7 @@ from flamespec.errors import OptionError, ValidationError
 from flamespec.optics.tables import WAVELENGTH_LIMITS, SpectralOptions
 from flamespec.render.camera import camera_frame
 from flamespec.render.example_resolution import example_resolution
-from flamespec.transport.options import MarchOptions
+from flamespec.transport.options import DEFAULT_CHORD_SAMPLES, MarchOptions
 from flamespec.validate import (
     require_bool,
     require_choice,
@@ -118,6 +118,8 @@ class RenderOptions:
     cull_epsilon : relative line-culling bound, 0 = keep every line
     background_radiance : constant spectral radiance behind the volume [W m^-2 sr^-1 nm^-1]
     refraction, refraction_exaggerate : bend rays through the hot air's index field, with ``n - 1`` scaled
+    refraction_chord_samples : RTE samples per velocity-Verlet chord of a bent ray (1: one force lookup per sample;
+        the default's image error is <= 2e-5 relative L2 against 1, benchmarks/results/refraction_chords.md)
     scattering_coefficient_per_m, scattering_g : single scattering (Henyey-Greenstein), 0 = off
     spp : samples per pixel, stratified over the pixel filter's support (every renderer)
     bounces : indirect bounces of the path tracer (scenes with meshes)
@@ -134,6 +136,7 @@ class RenderOptions:
     background_radiance: float = 0.0
     refraction: bool = False
     refraction_exaggerate: float = 1.0
+    refraction_chord_samples: int = DEFAULT_CHORD_SAMPLES
     scattering_coefficient_per_m: float = 0.0
     scattering_g: float = 0.0
     spp: int = 1
@@ -167,6 +170,8 @@ class RenderOptions:
         require_bool("refraction", self.refraction)
         require_number("refraction_exaggerate", self.refraction_exaggerate, 0.0, 1e4, lo_open=True,
                        what="a factor on (n - 1), 1 = physical")
+        require_int("refraction_chord_samples", self.refraction_chord_samples, 1, 64,
+                    what="samples per Verlet chord of a bent ray")
         require_number("scattering_coefficient_per_m", self.scattering_coefficient_per_m, 0.0, None,
                        what="a scattering coefficient in m^-1 (0 = no scattering)")
         require_number("scattering_g", self.scattering_g, -1.0, 1.0, lo_open=True, hi_open=True,

@@ -55,7 +55,7 @@ from flamespec.render.qmc import PassSequence
 from flamespec.transport.march import march
 from flamespec.transport.march_numpy import resolve_background, step_length
 from flamespec.transport.medium import Medium, coefficients_at
-from flamespec.transport.options import DEFAULT_STEP_FRACTION
+from flamespec.transport.options import DEFAULT_CHORD_SAMPLES, DEFAULT_STEP_FRACTION
 from flamespec.transport.phase import orthonormal_basis
 from flamespec.transport.refractive import (
     RefractiveField,
@@ -228,7 +228,8 @@ class PathTracer:
     scene : Scene, optional
         Geometry (None: the volume alone).
     refraction : RefractiveField or ndarray (nx, ny, nz), optional
-        Refractive index on the medium's grid; None = straight rays.
+        Refractive index on the medium's grid; None = straight rays (``chord_samples``: RTE samples per Verlet chord,
+        :data:`flamespec.transport.options.DEFAULT_CHORD_SAMPLES`; 1 = a force lookup per sample).
     scattering : ScatteringSpec, optional
         None or sigma_s = 0: no scattering (not evaluated).
     background : array_like (nC,), optional
@@ -271,6 +272,7 @@ class PathTracer:
     guide: object = None
     quasi_random: bool = False
     patch_lights: object = None     # bright patches sampled at bounce origins (:mod:`flamespec.render.patch_lights`)
+    chord_samples: int = DEFAULT_CHORD_SAMPLES
 
     def __post_init__(self):
         object.__setattr__(self, "_bg", resolve_background(self.background, self.medium.n_channels))
@@ -407,7 +409,7 @@ class PathTracer:
                 rest = np.flatnonzero(~pre.mask)
             Lr, Tr, xp, xd = march_refractive(med, self.refraction, o[rest], d[rest],
                                               step_fraction=self.step_fraction, offsets=offsets[rest],
-                                              backend=self.backend)
+                                              backend=self.backend, chord_samples=self.chord_samples)
             L[rest], T[rest] = Lr, Tr
             if self.has_geometry:
                 post = self.scene.intersect(xp, xd)

@@ -183,7 +183,8 @@ def _path_trace(volume, medium, camera, opts: RenderOptions, meshes, background,
     scat = ScatteringSpec(np.full(medium.n_channels, opts.scattering_coefficient_per_m), opts.scattering_g) \
         if opts.scattering_coefficient_per_m > 0 else None
     tracer = PathTracer(medium, scene, refraction=refr, scattering=scat, background=background, bounces=opts.bounces,
-                        step_fraction=opts.march.step_fraction, backend=opts.march.backend)
+                        step_fraction=opts.march.step_fraction, backend=opts.march.backend,
+                        chord_samples=opts.refraction_chord_samples)
     tracer = with_patch_lights(tracer, seed=opts.march.seed)          # the showcases' default (patch_lights.py)
     return tracer.render(camera, spp=opts.spp, seed=opts.march.seed, progress=progress, pixel_offsets=offsets)
 

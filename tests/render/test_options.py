@@ -4,6 +4,7 @@ that cannot fit the machine is refused before anything is allocated."""
 import dataclasses
 import json
 
+import numpy as np
 import pytest
 
 from flamespec.cli.main import main
@@ -11,8 +12,10 @@ from flamespec.errors import OptionError, ValidationError
 from flamespec.optics.tables import SpectralOptions
 from flamespec.render.options import (Budget, CameraSpec, DisplayOptions, RenderOptions, VolumeSpec, check_budget,
                                       estimate_render)
+from flamespec.render import pipeline
+from flamespec.render.flames import pool_fire
 from flamespec.render.scene import scene_from_dict
-from flamespec.transport.options import DEFAULT_STEP_FRACTION, MarchOptions
+from flamespec.transport.options import DEFAULT_CHORD_SAMPLES, DEFAULT_STEP_FRACTION, MarchOptions
 
 
 def _cli(capsys, *argv):
@@ -24,6 +27,7 @@ def _cli(capsys, *argv):
 @pytest.mark.parametrize("field,value", [("bins", 0), ("bins", 2), ("bins", 2.5), ("bins", True),
                                          ("step_fraction", 0.0), ("step_fraction", 5.0), ("backend", "cuda"),
                                          ("cull_epsilon", 1.0), ("mode", "rgb"), ("spp", 0),
+                                         ("refraction_chord_samples", 0), ("refraction_chord_samples", 2.5),
                                          ("wavelength_range_nm", (600.0, 500.0))])
 def test_one_rule_for_python_and_scene_files(field, value):
     """The same value is refused by the Python type and by the scene reader, which names the table and key."""
@@ -41,6 +45,7 @@ def test_defaults_are_written_once():
     assert r.bins == SpectralOptions().bins and r.spectral == SpectralOptions()
     assert r.spectral.wavelength_range == SpectralOptions().wavelength_range   # nm -> m exactly (x / 1e9)
     assert r.march == MarchOptions()
+    assert r.refraction_chord_samples == DEFAULT_CHORD_SAMPLES
 
 
 def test_cull_epsilon_zero_means_off_in_one_place():
@@ -136,3 +141,18 @@ def test_example_default_resolution_from_its_grid_error():
     assert VolumeSpec(example="na-flame").resolution == 64 == example_resolution("candle")
     assert VolumeSpec(example="pool-fire", resolution=40).resolution == 40
     assert VolumeSpec(file="flame.nc").resolution == 64
+
+
+def test_refracted_render_takes_the_chord_samples_of_its_options():
+    # the scene's [render] refraction_chord_samples reaches the bent march: 1 (a force lookup per sample) and the
+    # default give different images, by far less than the default step's own error (2.6e-2 rel L2, docs/benchmarks.md
+    # §2; measured here 3.6e-5 with the physical index at resolution 16)
+    vol = pool_fire(16)
+    cam = pipeline.auto_camera(vol, 8, 8)
+    imgs = {}
+    for k in (1, DEFAULT_CHORD_SAMPLES):
+        opts = RenderOptions(mode="xyz", bins=10, refraction=True, refraction_chord_samples=k)
+        imgs[k] = pipeline.render_volume(vol, cam, opts, progress=False).XYZ
+    a, b = imgs[1], imgs[DEFAULT_CHORD_SAMPLES]
+    assert np.all(np.isfinite(a)) and np.max(a) > 0
+    assert 0 < np.linalg.norm(a - b) / np.linalg.norm(a) < 1e-3
