@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["voxel_coordinate", "axis_cell", "upper_node", "lerp", "mix", "mix_bound", "node_weights", "node_pair", "node_sum", "trilinear", "trilinear_field",
-           "grid_cells", "table_inverse_spacing", "table_fraction", "table_position", "table_guess", "table_interval", "table_interval_checked", "table_grid_map",
+           "grid_cells", "table_inverse_spacing", "table_fraction", "node_fraction", "table_position", "table_guess", "table_interval", "table_interval_checked", "table_grid_map",
            "TABLE_GRID_GENERAL", "TABLE_GRID_UNIFORM_T", "TABLE_GRID_UNIFORM_INV_T"]
 
 #: Kinds of table temperature grid returned by :func:`table_grid_map` (fast O(1) table index for the first
@@ -166,7 +166,13 @@ def table_fraction(tgrid, inv_dt, i, T):
     """Fraction of ``T`` in the table interval ``[tgrid[i], tgrid[i+1]]`` (linear interpolation in T):
     ``(T - tgrid[i]) / (tgrid[i+1] - tgrid[i])`` with the inverse width ``inv_dt[i]`` of
     :func:`table_inverse_spacing` (within an ulp of the quotient; 0 at the lower node, 1 at the upper to rounding)."""
-    return (T - tgrid[i]) * inv_dt[i]
+    return node_fraction(tgrid[i], inv_dt[i], T)
+
+
+def node_fraction(t_lo, inv_width, T):
+    """``(T - t_lo) / width`` as ``(T - t_lo) * inv_width``: the fraction of :func:`table_fraction` given the
+    interval's lower node and inverse width."""
+    return (T - t_lo) * inv_width
 
 
 def table_position(tgrid, T, inv_dt=None):
@@ -229,13 +235,24 @@ def table_interval_checked(tg, inv_dt, kind, origin, inv_step, T):
     (:func:`table_fraction`), and whether it is verified to be :func:`table_interval`'s interval
     (``tg[i] <= T < tg[i+1]``, the first interval when ``T < tg[1]``, the last when ``T >= tg[nT-2]``).  On
     uniform grids the guess is off by at most one node (:func:`table_grid_map`), so it always verifies; where it
-    does not (general grids), the caller takes :func:`table_interval`."""
+    does not (general grids), the caller takes :func:`table_interval`.  The four nodes around the guess are read
+    at once and the step and the check are chosen from them (one round of table reads instead of three; the same
+    interval and the fraction of :func:`table_fraction`, bit for bit)."""
     n = tg.shape[0]
-    i = int(min(max(table_guess(kind, origin, inv_step, T), 0.0), n - 2.0))
-    i -= (i > 0) & (tg[i] > T)
-    i += (i < n - 2) & (tg[i + 1] <= T)
-    ok = ((i == 0) | (tg[i] <= T)) & ((i == n - 2) | (tg[i + 1] > T))
-    return i, table_fraction(tg, inv_dt, i, T), ok
+    g = int(min(max(table_guess(kind, origin, inv_step, T), 0.0), n - 2.0))
+    # the four nodes around the guess, read at once (no read waits for another): the step down, or else up,
+    # and the verification are decided from them
+    t_m = tg[max(g - 1, 0)]
+    t_0 = tg[g]
+    t_1 = tg[g + 1]
+    t_2 = tg[min(g + 2, n - 1)]
+    down = (g > 0) & (t_0 > T)
+    up = (g < n - 2) & (t_1 <= T)   # never with ``down`` (t_1 > t_0 > T)
+    i = g - down + up
+    t_lo = t_m if down else (t_1 if up else t_0)    # tg[i]
+    t_hi = t_0 if down else (t_2 if up else t_1)    # tg[i + 1]
+    ok = ((i == 0) | (t_lo <= T)) & ((i == n - 2) | (t_hi > T))
+    return i, node_fraction(t_lo, inv_dt[i], T), ok
 
 
 def table_grid_map(tgrid) -> tuple:
