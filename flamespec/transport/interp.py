@@ -242,17 +242,18 @@ def table_interval_checked(tg, inv_dt, kind, origin, inv_step, T):
     g = int(min(max(table_guess(kind, origin, inv_step, T), 0.0), n - 2.0))
     # the four nodes around the guess, read at once (no read waits for another): the step down, or else up,
     # and the verification are decided from them
-    t_m = tg[max(g - 1, 0)]
-    t_0 = tg[g]
-    t_1 = tg[g + 1]
-    t_2 = tg[min(g + 2, n - 1)]
+    # (unsigned indices, all in range: the kernels emit no wrap-around code for them)
+    t_m = tg[np.uint64(max(g - 1, 0))]
+    t_0 = tg[np.uint64(g)]
+    t_1 = tg[np.uint64(g + 1)]
+    t_2 = tg[np.uint64(min(g + 2, n - 1))]
     down = (g > 0) & (t_0 > T)
     up = (g < n - 2) & (t_1 <= T)   # never with ``down`` (t_1 > t_0 > T)
     i = g - down + up
     t_lo = t_m if down else (t_1 if up else t_0)    # tg[i]
     t_hi = t_0 if down else (t_2 if up else t_1)    # tg[i + 1]
     ok = ((i == 0) | (t_lo <= T)) & ((i == n - 2) | (t_hi > T))
-    return i, node_fraction(t_lo, inv_dt[i], T), ok
+    return i, node_fraction(t_lo, inv_dt[np.uint64(i)], T), ok
 
 
 def table_grid_map(tgrid) -> tuple:

@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 __all__ = ["phi", "phi_series", "phi_closed", "exp_neg", "exp_phi", "segment_transmittance", "segment_source",
-           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "is_short", "segment_update_short", "phi_series_short", "TAU_SHORT", "thin_series", "thin_parts", "segment_end", "segment_midpoint",
+           "segment_accumulate", "segment_update", "segment_update_thin", "segment_update_series", "segment_update_optical", "is_thin", "is_short", "segment_update_short", "phi_series_short", "TAU_SHORT", "thin_series", "thin_parts", "series_holds", "segment_end", "segment_midpoint",
            "add_background", "TAU_SERIES"]
 
 #: Below this optical depth :func:`phi` uses its Taylor series (8 terms, truncation error < tau^8/9! <
@@ -247,7 +247,7 @@ def segment_update_thin(L, T_acc, kappa, j, ds):
     Scalars only (a Python ``if``); the reference is :func:`segment_update` (agreement tested to 1e-14).
     """
     tau = kappa * ds
-    if tau < TAU_SERIES:
+    if series_holds(tau):
         p, e = thin_series(tau)
     else:
         e = exp_neg(tau)
@@ -266,10 +266,16 @@ def thin_parts(tau, p_series, e_series):
     """``(phi(tau), exp(-tau))`` as :func:`segment_update_thin` picks them, given :func:`thin_series` of ``tau``
     computed beforehand (the batched kernel computes it for every sample, branch-free): the series pair below
     :data:`TAU_SERIES`, else :func:`exp_neg` and :func:`phi_closed` (P&P eq. 3).  Scalars only."""
-    if tau < TAU_SERIES:
+    if series_holds(tau):
         return p_series, e_series
     e = exp_neg(tau)
     return phi_closed(tau, e), e
+
+
+def series_holds(tau):
+    """Whether a segment of optical depth ``tau`` takes the series pair of :func:`thin_series` in
+    :func:`thin_parts` and :func:`segment_update_thin`: ``tau < TAU_SERIES``."""
+    return tau < TAU_SERIES
 
 
 def segment_end(t_near, t_far, offset, k, ds):

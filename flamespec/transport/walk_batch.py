@@ -37,10 +37,10 @@ from flamespec.transport.fastexp import FASTMATH
 from flamespec.transport.interp import (axis_cell, mix, table_interval, table_interval_checked, trilinear,
                                        upper_node, voxel_coordinate)
 from flamespec.transport.kernels import Spec
-from flamespec.transport.rte import add_background, segment_accumulate, thin_parts, thin_series
+from flamespec.transport.rte import add_background, segment_accumulate, series_holds, thin_parts, thin_series
 
 __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
-           "stack_array"]
+           "stack_array", "flat_view"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -84,6 +84,24 @@ def stack_array(typingctx, rows, cols):
     return aryty(rows, cols), codegen
 
 
+@intrinsic
+def flat_view(typingctx, a):
+    """The C-contiguous array ``a`` as a 1-D array over the same memory (no reference counting, which the block
+    walks are compiled without: ``ravel`` needs it); its elements in memory order."""
+    if not (isinstance(a, nbtypes.Array) and a.layout == "C"):
+        return None
+    flat = nbtypes.Array(a.dtype, 1, "C", readonly=not a.mutable)
+
+    def codegen(context, builder, signature, args):
+        src = context.make_array(a)(context, builder, value=args[0])
+        out = context.make_array(flat)(context, builder)
+        context.populate_array(out, data=src.data, shape=[src.nitems], strides=[src.itemsize],
+                               itemsize=src.itemsize, meminfo=None)
+        return out._getvalue()
+
+    return flat(a), codegen
+
+
 def _corner(F, q, i0, i1, j0, j1, k0, k1, fx, fy, fz):
     """Trilinear component ``q`` of the packed fields at one lane's cell."""
     return trilinear(F[i0, j0, k0, q], F[i1, j0, k0, q], F[i0, j1, k0, q], F[i1, j1, k0, q],
@@ -98,31 +116,56 @@ def _lane_cell(buf, j, lo, inv_h, nx, ny, nz):
     return int(ix), int(iy), int(iz), fx, fy, fz
 
 
-def _lanes_first(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, q1, w1, keep_cell):
+def _at(A, i):
+    """``A[i]`` of a 1-D array at an index known to be in range and >= 0 (unsigned: no wrap-around code)."""
+    return A[np.uint64(i)]
+
+
+def _corner_flat(F1, c, offs, fx, fy, fz):
+    """:func:`_corner` on the flattened fields ``F1``: ``c`` is the flat index of the cell's lower corner and
+    component, ``offs`` the offsets of the 8 corners (:func:`_corner_offsets`); the same values, so the same
+    trilinear to the bit."""
+    o0, o1, o2, o3, o4, o5, o6, o7 = offs
+    return trilinear(_at(F1, c + o0), _at(F1, c + o1), _at(F1, c + o2), _at(F1, c + o3), _at(F1, c + o4),
+                     _at(F1, c + o5), _at(F1, c + o6), _at(F1, c + o7), fx, fy, fz)
+
+
+def _corner_offsets(F):
+    """Flat offsets of the 8 corners ``(i0|i1, j0|j1, k0|k1)`` of a cell of the packed fields from its lower corner,
+    in the order of :func:`flamespec.transport.interp.trilinear`: the upper node is the next one on every axis of
+    two or more nodes (:func:`flamespec.transport.interp.upper_node` of a lower node, which is at most ``n - 2``)
+    and the same node on an axis of one."""
+    nx, ny, nz, nF = F.shape
+    dk = upper_node(0, nz) * nF
+    dj = upper_node(0, ny) * nz * nF
+    di = upper_node(0, nx) * ny * nz * nF
+    return 0, di, dj, di + dj, dk, di + dk, dj + dk, di + dj + dk
+
+
+def _lanes_first(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv, kt1, et1, q1, w1, keep_cell):
     """Every lane: T, its (checked) table interval and the first absorber's kappa_c and j_c; the cell and the
     interval are kept in the lane array when more absorbers follow (``keep_cell``).  ``q1`` is the first
     absorber's field (1) and ``w1`` its weight's factor (1; both 0 for a medium without absorbers, whose
-    coefficients are 0)."""
+    coefficients are 0).  ``F1``, ``kt1``, ``et1``: the packed fields and the tables flattened (the cell's flat
+    index from the float node indices, the corners at the fixed offsets ``offs``: no index multiplications)."""
     nx, ny, nz, nF = F.shape
     for j in range(BATCH):
-        i0, j0, k0, fx, fy, fz = _lane_cell(buf, j, lo, inv_h, nx, ny, nz)
-        i1 = upper_node(i0, nx)
-        j1 = upper_node(j0, ny)
-        k1 = upper_node(k0, nz)
-        it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv,
-                                            _corner(F, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz))
-        w = w1 * _corner(F, q1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-        buf[4, j] = mix(0.0, w, ktab[0, it, 0], ktab[0, it + 1, 0], ft)
-        buf[5, j] = mix(0.0, w, ktab[0, it, 1], ktab[0, it + 1, 1], ft)
-        buf[6, j] = mix(0.0, w, ktab[0, it, 2], ktab[0, it + 1, 2], ft)
-        buf[7, j] = mix(0.0, w, etab[0, it, 0], etab[0, it + 1, 0], ft)
-        buf[8, j] = mix(0.0, w, etab[0, it, 1], etab[0, it + 1, 1], ft)
-        buf[9, j] = mix(0.0, w, etab[0, it, 2], etab[0, it + 1, 2], ft)
+        ix, fx = axis_cell(voxel_coordinate(buf[0, j], lo[0], inv_h[0]), nx)
+        iy, fy = axis_cell(voxel_coordinate(buf[1, j], lo[1], inv_h[1]), ny)
+        iz, fz = axis_cell(voxel_coordinate(buf[2, j], lo[2], inv_h[2]), nz)
+        c = int(((ix * ny + iy) * nz + iz) * nF)
+        it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv, _corner_flat(F1, c, offs, fx, fy, fz))
+        w = w1 * _corner_flat(F1, c + q1, offs, fx, fy, fz)
+        r = it * 3
+        buf[4, j] = mix(0.0, w, _at(kt1, r), _at(kt1, r + 3), ft)
+        buf[5, j] = mix(0.0, w, _at(kt1, r + 1), _at(kt1, r + 4), ft)
+        buf[6, j] = mix(0.0, w, _at(kt1, r + 2), _at(kt1, r + 5), ft)
+        buf[7, j] = mix(0.0, w, _at(et1, r), _at(et1, r + 3), ft)
+        buf[8, j] = mix(0.0, w, _at(et1, r + 1), _at(et1, r + 4), ft)
+        buf[9, j] = mix(0.0, w, _at(et1, r + 2), _at(et1, r + 5), ft)
         buf[19, j] = ok * 1.0
         if keep_cell:
-            buf[20, j] = i0
-            buf[21, j] = j0
-            buf[22, j] = k0
+            buf[20, j] = c
             buf[23, j] = fx
             buf[24, j] = fy
             buf[25, j] = fz
@@ -130,25 +173,21 @@ def _lanes_first(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, q1,
             buf[27, j] = ft
 
 
-def _lanes_absorber(buf, a, F, ktab, etab):
+def _lanes_absorber(buf, a, F1, offs, nT, kt1, et1):
     """Every lane: absorber ``a``'s term added to kappa_c and j_c (P&P eq. 4: coefficients add over absorbers;
-    a zero weight adds exactly 0, as the generic walk's skipped term)."""
-    nx, ny, nz, nF = F.shape
-    q = a + 1
+    a zero weight adds exactly 0, as the generic walk's skipped term); the flattened arrays of
+    :func:`_lanes_first`, ``nT`` table rows per absorber."""
     for j in range(BATCH):
-        i0 = int(buf[20, j])
-        j0 = int(buf[21, j])
-        k0 = int(buf[22, j])
-        it = int(buf[26, j])
+        c = int(buf[20, j])
         ft = buf[27, j]
-        w = _corner(F, q, i0, upper_node(i0, nx), j0, upper_node(j0, ny), k0, upper_node(k0, nz), buf[23, j],
-                    buf[24, j], buf[25, j])
-        buf[4, j] = mix(buf[4, j], w, ktab[a, it, 0], ktab[a, it + 1, 0], ft)
-        buf[5, j] = mix(buf[5, j], w, ktab[a, it, 1], ktab[a, it + 1, 1], ft)
-        buf[6, j] = mix(buf[6, j], w, ktab[a, it, 2], ktab[a, it + 1, 2], ft)
-        buf[7, j] = mix(buf[7, j], w, etab[a, it, 0], etab[a, it + 1, 0], ft)
-        buf[8, j] = mix(buf[8, j], w, etab[a, it, 1], etab[a, it + 1, 1], ft)
-        buf[9, j] = mix(buf[9, j], w, etab[a, it, 2], etab[a, it + 1, 2], ft)
+        w = _corner_flat(F1, c + a + 1, offs, buf[23, j], buf[24, j], buf[25, j])
+        r = (a * nT + int(buf[26, j])) * 3
+        buf[4, j] = mix(buf[4, j], w, _at(kt1, r), _at(kt1, r + 3), ft)
+        buf[5, j] = mix(buf[5, j], w, _at(kt1, r + 1), _at(kt1, r + 4), ft)
+        buf[6, j] = mix(buf[6, j], w, _at(kt1, r + 2), _at(kt1, r + 5), ft)
+        buf[7, j] = mix(buf[7, j], w, _at(et1, r), _at(et1, r + 3), ft)
+        buf[8, j] = mix(buf[8, j], w, _at(et1, r + 1), _at(et1, r + 4), ft)
+        buf[9, j] = mix(buf[9, j], w, _at(et1, r + 2), _at(et1, r + 5), ft)
 
 
 def _lane_exact(px, py, pz, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab):
@@ -191,8 +230,11 @@ def _lane_series(buf, j):
         buf[13 + c, j], buf[16 + c, j] = thin_series(tau)
 
 
-def _lanes_series(buf):
-    """Every lane's optical depths and series parts (:func:`_lane_series`, written out so the loop vectorises)."""
+def _lanes_series(buf, n):
+    """Every lane's optical depths and series parts (:func:`_lane_series`, written out so the loop vectorises).
+    Returns how many channel-samples of the lanes ``0 .. n-1`` are too thick for the series
+    (:func:`flamespec.transport.rte.series_holds`)."""
+    thick = 0
     for j in range(BATCH):
         s = buf[3, j]
         t0 = buf[4, j] * s
@@ -204,11 +246,24 @@ def _lanes_series(buf):
         buf[13, j], buf[16, j] = thin_series(t0)
         buf[14, j], buf[17, j] = thin_series(t1)
         buf[15, j], buf[18, j] = thin_series(t2)
+        thick += (j < n) & ((not series_holds(t0)) | (not series_holds(t1)) | (not series_holds(t2)))
+    return thick
 
 
-def _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min):
+def _composite(buf, n, thick, L0, L1, L2, T0, T1, T2, t_min):
     """Lanes ``0 .. n-1`` composited front to back (P&P eq. 3); stops after the lane that leaves every channel's
-    transmittance below ``t_min`` (the generic walk's termination).  Returns the sums and whether the ray is open."""
+    transmittance below ``t_min`` (the generic walk's termination).  Returns the sums and whether the ray is open.
+    Without ``thick`` lanes every channel takes the series parts (what :func:`flamespec.transport.rte.thin_parts`
+    picks there), in a loop without its branches."""
+    if thick == 0:
+        for j in range(n):
+            s = buf[3, j]
+            L0, T0 = segment_accumulate(L0, T0, buf[7, j], s, buf[13, j], buf[16, j])
+            L1, T1 = segment_accumulate(L1, T1, buf[8, j], s, buf[14, j], buf[17, j])
+            L2, T2 = segment_accumulate(L2, T2, buf[9, j], s, buf[15, j], buf[18, j])
+            if (T0 >= t_min) + (T1 >= t_min) + (T2 >= t_min) == 0:
+                return L0, L1, L2, T0, T1, T2, False
+        return L0, L1, L2, T0, T1, T2, True
     for j in range(n):
         s = buf[3, j]
         p, e = thin_parts(buf[10, j], buf[13, j], buf[16, j])
@@ -234,6 +289,12 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
     n_absorbers = F.shape[3] - 1
     q1 = min(n_absorbers, 1)
     w1 = q1 * 1.0
+    # flat views (three channels: rows of 3 in the tables) and the corner offsets, once per block of rays
+    F1 = flat_view(F)
+    kt1 = flat_view(ktab)
+    et1 = flat_view(etab)
+    offs = _corner_offsets(F)
+    nT = ktab.shape[1]
     buf = stack_array(ROWS, BATCH)
     for r in range(ROWS):
         for j in range(BATCH):
@@ -258,16 +319,17 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
             buf[2, 0] = mz
             buf[3, 0] = seg
             st, n, more = _step_fill(st, ds, s9, more, buf, 1, BATCH)
-            _lanes_first(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab, q1, w1, n_absorbers > 1)
+            _lanes_first(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv, kt1, et1, q1, w1, n_absorbers > 1)
             for a in range(1, n_absorbers):
-                _lanes_absorber(buf, a, F, ktab, etab)
-            _lanes_series(buf)
+                _lanes_absorber(buf, a, F1, offs, nT, kt1, et1)
+            thick = _lanes_series(buf, n)
             for j in range(n):
                 if buf[19, j] == 0.0:
                     buf[4, j], buf[5, j], buf[6, j], buf[7, j], buf[8, j], buf[9, j] = lane_exact(
                         buf[0, j], buf[1, j], buf[2, j], lo, inv_h, F, tg, tdi, tkind, torig, tinv, ktab, etab)
                     _lane_series(buf, j)
-            L0, L1, L2, T0, T1, T2, is_open = _composite(buf, n, L0, L1, L2, T0, T1, T2, t_min)
+                    thick += 1
+            L0, L1, L2, T0, T1, T2, is_open = _composite(buf, n, thick, L0, L1, L2, T0, T1, T2, t_min)
             active = more and is_open
         L = out_L[r]
         L[0] = add_background(L0, T0, bg[0])
