@@ -74,9 +74,10 @@ from flamespec.transport.march_numpy import prepare_march, resolve_background
 from flamespec.transport.medium import Medium, source_function_bound
 from flamespec.transport.options import DEFAULT_STEP_FRACTION
 from flamespec.transport.ray_order import LOCALITY_MIN_RAYS, locality_order
+from flamespec.transport.walk_batch import box_kernel
 from flamespec.transport.walk_numba import MAX_LANE_ABSORBERS, VECTOR_MIN_CHANNELS, walk_kernel
 
-__all__ = ["march_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_bound", "termination_error_bound",
+__all__ = ["march_numba", "ray_box_numba", "march_interval_numba", "DEFAULT_T_MIN", "skip_error_bound", "termination_error_bound",
            "use_parallel", "run_walk", "chunk_rays", "kernels_ready", "medium_arguments", "operation_arguments", "COARSEN", "VECTOR_MIN_CHANNELS"]
 
 #: Default early-termination threshold of the fast back end (see the module docstring for the bound).
@@ -218,6 +219,18 @@ def kernels_ready(n_channels: int) -> bool:
         return True
 
 
+def ray_box_numba(grid, o, d, kernels=None):
+    """``grid.ray_box(o, d)`` (:func:`flamespec.transport.grid.ray_box_intersection`) by the compiled
+    :func:`flamespec.transport.walk_batch.box_kernel`: the same entry and exit parameters."""
+    o = np.ascontiguousarray(o, dtype=np.float64)
+    d = np.ascontiguousarray(d, dtype=np.float64)
+    t0 = np.empty(o.shape[0])
+    t1 = np.empty(o.shape[0])
+    box_kernel(kernels)(o, d, np.ascontiguousarray(grid.bounds_min, dtype=np.float64),
+                        np.ascontiguousarray(grid.bounds_max, dtype=np.float64), t0, t1)
+    return t0, t1
+
+
 def march_numba(medium: Medium, origins, directions, *, step_fraction: float = DEFAULT_STEP_FRACTION,
                 jitter: bool = True, seed=0, offsets=None, background=None, t_min_transmittance: float = DEFAULT_T_MIN,
                 return_transmittance: bool = False, skip_empty: bool = True, skip_kappa_eps: float = 0.0,
@@ -259,7 +272,7 @@ def march_numba(medium: Medium, origins, directions, *, step_fraction: float = D
     if not (t_min >= 0 and keps >= 0 and jeps >= 0):
         raise ValidationError("t_min_transmittance and skip thresholds must be >= 0")
     g = medium.grid
-    t0, t1 = g.ray_box(o, d)
+    t0, t1 = ray_box_numba(g, o, d, kernels)
     if skip_empty:
         maj = medium.majorant if medium.majorant is not None else build_majorant(medium, majorant_block)
         kmaj = np.ascontiguousarray(maj.kappa_max)

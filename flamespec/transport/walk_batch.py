@@ -36,11 +36,12 @@ from numba.extending import intrinsic
 from flamespec.transport.fastexp import FASTMATH
 from flamespec.transport.interp import (axis_cell, mix, table_interval, table_interval_checked, trilinear,
                                        upper_node, voxel_coordinate)
-from flamespec.transport.kernels import Spec
+from flamespec.transport.grid import slab_axis
+from flamespec.transport.kernels import Spec, default_factory
 from flamespec.transport.rte import add_background, segment_accumulate, series_holds, thin_parts, thin_series
 
 __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
-           "stack_array", "flat_view"]
+           "stack_array", "flat_view", "box_kernel"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -452,3 +453,33 @@ def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, o
 #: The lanes' channel loops, compiled with the fastmath flags of the generic walk's channel loop (FMA, reciprocals),
 #: one call per batch; :func:`flamespec.transport.walk_numba.walk_kernel` binds ``_op_update`` (the channel loop).
 channel_lanes = Spec(_channel_lanes, fastmath=FASTMATH, error_model="numpy", _nrt=False)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# the straight rays' box entry and exit, before the walk
+# ----------------------------------------------------------------------------------------------------------
+
+def _box_rays(o, d, lo, hi, t_near, t_far):
+    """Entry and exit parameters of every ray through the box ``[lo, hi]``: the slab test of
+    :func:`flamespec.transport.grid.ray_box_intersection` ray by ray (the same :func:`~flamespec.transport.grid.slab_axis`
+    per axis, the entry the largest of the three and 0, the exit the smallest: the same values)."""
+    for r in range(o.shape[0]):
+        n0, f0 = slab_axis(o[r, 0], d[r, 0], lo[0], hi[0])
+        n1, f1 = slab_axis(o[r, 1], d[r, 1], lo[1], hi[1])
+        n2, f2 = slab_axis(o[r, 2], d[r, 2], lo[2], hi[2])
+        t_near[r] = max(max(max(n0, n1), n2), 0.0)
+        t_far[r] = min(min(f0, f1), f2)
+
+
+_BOX = {}
+
+
+def box_kernel(factory=None):
+    """The compiled :func:`_box_rays` (serial, ``nogil``): the box intersections of a march's rays without the
+    dozen full-size temporaries of the numpy form (on the 512^2 pool fire ~40 ms of one core before the walk)."""
+    f = default_factory() if factory is None else factory
+    kern = _BOX.get(id(f))
+    if kern is None or kern[0] is not f:
+        kern = (f, f.jit(_box_rays, nogil=True, fastmath=False, error_model="numpy", _nrt=False))
+        _BOX[id(f)] = kern
+    return kern[1]

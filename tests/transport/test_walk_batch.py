@@ -123,6 +123,21 @@ def test_checked_table_interval_is_verified_or_flagged(grid_kind):
         assert n_ok == Ts.size
 
 
+def test_compiled_box_intersection_is_the_numpy_one():
+    """ray_box_numba gives grid.ray_box's entry and exit parameters bit for bit: hits, misses, rays parallel to
+    a face (inside and outside its slab) and origins on a face or inside the box."""
+    grid = _medium(0, 1, "uniform_T").grid
+    o, d, _ = _rays(3, n=4000)
+    o[::17] = 0.25 * o[::17] / 3.0                     # origins inside the box
+    o[1::19, 0] = grid.bounds_min[0]                   # origins on a face
+    d[2::23, 1] = 0.0
+    o[2::46, 1] = 5.0                                  # parallel to the y faces and outside their slab
+    t0, t1 = nbm.ray_box_numba(grid, o, d)
+    r0, r1 = grid.ray_box(o, d)
+    assert np.array_equal(t0, r0) and np.array_equal(t1, r1)
+    assert np.any(t1 > t0) and np.any(t1 <= t0)
+
+
 @pytest.mark.parametrize("n_channels", [12, 80])
 @pytest.mark.parametrize("n_absorbers, grid_kind", [(1, "uniform_inv_T"), (2, "general"), (3, "uniform_T"),
                                                     (9, "uniform_T")])
