@@ -47,8 +47,8 @@ __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
 BATCH = 8
 #: Rows of the lane array: 0-2 midpoint, 3 length, 4-9 kappa/j of the 3 channels, 10-12 tau, 13-15 phi series,
-#: 16-18 ``1 - tau phi``, 19 table interval verified, 20-22 lower cell node, 23-25 cell fractions, 26 interval,
-#: 27 table fraction.
+#: 16-18 ``1 - tau phi``, 19 table interval verified, 20 flat index of the cell (21-22 unused), 23-25 cell
+#: fractions, 26 interval, 27 table fraction.
 ROWS = 28
 
 
@@ -107,14 +107,6 @@ def _corner(F, q, i0, i1, j0, j1, k0, k1, fx, fy, fz):
     """Trilinear component ``q`` of the packed fields at one lane's cell."""
     return trilinear(F[i0, j0, k0, q], F[i1, j0, k0, q], F[i0, j1, k0, q], F[i1, j1, k0, q],
                      F[i0, j0, k1, q], F[i1, j0, k1, q], F[i0, j1, k1, q], F[i1, j1, k1, q], fx, fy, fz)
-
-
-def _lane_cell(buf, j, lo, inv_h, nx, ny, nz):
-    """Lower node and fractions of lane ``j``'s interpolation cell (:func:`flamespec.transport.interp.grid_cells`)."""
-    ix, fx = axis_cell(voxel_coordinate(buf[0, j], lo[0], inv_h[0]), nx)
-    iy, fy = axis_cell(voxel_coordinate(buf[1, j], lo[1], inv_h[1]), ny)
-    iz, fz = axis_cell(voxel_coordinate(buf[2, j], lo[2], inv_h[2]), nz)
-    return int(ix), int(iy), int(iz), fx, fy, fz
 
 
 def _at(A, i):
@@ -355,38 +347,32 @@ CHANNEL_ROWS = 28 + MAX_LANE_ABSORBERS
 _op_start = _op_finish = _op_update = _op_lanes = _unbound
 
 
-def _lanes_cell(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv):
-    """Every lane: cell, T, its (checked) table interval and the first absorber's weight, into the lane array."""
+def _lanes_cell(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv):
+    """Every lane: cell, T, its (checked) table interval and the first absorber's weight, into the lane array
+    (the flat fields and corner offsets of :func:`_lanes_first`; row 20 the cell's flat index)."""
     nx, ny, nz, nF = F.shape
     for j in range(BATCH):
-        i0, j0, k0, fx, fy, fz = _lane_cell(buf, j, lo, inv_h, nx, ny, nz)
-        i1 = upper_node(i0, nx)
-        j1 = upper_node(j0, ny)
-        k1 = upper_node(k0, nz)
-        T = _corner(F, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+        ix, fx = axis_cell(voxel_coordinate(buf[0, j], lo[0], inv_h[0]), nx)
+        iy, fy = axis_cell(voxel_coordinate(buf[1, j], lo[1], inv_h[1]), ny)
+        iz, fz = axis_cell(voxel_coordinate(buf[2, j], lo[2], inv_h[2]), nz)
+        c = int(((ix * ny + iy) * nz + iz) * nF)
+        T = _corner_flat(F1, c, offs, fx, fy, fz)
         it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv, T)
         buf[4, j] = T
         buf[19, j] = ok * 1.0
-        buf[20, j] = i0
-        buf[21, j] = j0
-        buf[22, j] = k0
+        buf[20, j] = c
         buf[23, j] = fx
         buf[24, j] = fy
         buf[25, j] = fz
         buf[26, j] = it
         buf[27, j] = ft
-        buf[28, j] = _corner(F, 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+        buf[28, j] = _corner_flat(F1, c + 1, offs, fx, fy, fz)
 
 
-def _lanes_weight(buf, a, F):
+def _lanes_weight(buf, a, F1, offs):
     """Every lane: absorber ``a``'s weight (trilinear at the lane's cell), into row ``28 + a``."""
-    nx, ny, nz, nF = F.shape
     for j in range(BATCH):
-        i0 = int(buf[20, j])
-        j0 = int(buf[21, j])
-        k0 = int(buf[22, j])
-        buf[28 + a, j] = _corner(F, a + 1, i0, upper_node(i0, nx), j0, upper_node(j0, ny), k0, upper_node(k0, nz),
-                                 buf[23, j], buf[24, j], buf[25, j])
+        buf[28 + a, j] = _corner_flat(F1, int(buf[20, j]) + a + 1, offs, buf[23, j], buf[24, j], buf[25, j])
 
 
 def _channel_lanes(buf, n, n_absorbers, ktab, etab, kb, wa, kap, jj, L, Tc, t_min, sig, emission, tg, tdi, tkind,
@@ -418,6 +404,8 @@ def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, o
     s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13 = step
     sig, W, has_sig, has_w, emission, t_min = op
     n_absorbers = F.shape[3] - 1
+    F1 = flat_view(F)
+    offs = _corner_offsets(F)
     buf = stack_array(CHANNEL_ROWS, BATCH)
     for r in range(CHANNEL_ROWS):
         for j in range(BATCH):
@@ -440,9 +428,9 @@ def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, o
             buf[3, 0] = seg
             st, n, more = _step_fill(st, ds, s9, more, buf, 1, BATCH)
             if n_absorbers > 0:
-                _lanes_cell(buf, lo, inv_h, F, tg, tdi, tkind, torig, tinv)
+                _lanes_cell(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv)
                 for a in range(1, n_absorbers):
-                    _lanes_weight(buf, a, F)
+                    _lanes_weight(buf, a, F1, offs)
             is_open = _op_lanes(buf, n, n_absorbers, ktab, etab, kb, wa, kap, jj, L, Tc, t_min, sig, emission, tg,
                                 tdi, tkind, torig, tinv)
             active = more and is_open
