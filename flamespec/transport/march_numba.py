@@ -124,7 +124,8 @@ def chunk_rays(n_channels: int) -> int:
 
 
 def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int, *, parallel: bool,
-             xyz: bool, kernels=None, chunk: int | None = None, keep_transmittance: bool = True):
+             xyz: bool, kernels=None, chunk: int | None = None, keep_transmittance: bool = True,
+             order=None):
     """Run the compiled walk (:func:`flamespec.transport.walk_numba.walk_kernel`) on prepared arrays.
 
     The rays go to the kernel in chunks of ``chunk`` rays (default :func:`chunk_rays`); between chunks a Ctrl-C
@@ -138,7 +139,8 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
     Returns ``(radiance, transmittance, extra)``: (N, nC), (N, nC) and (N, n_extra) (the stepper's record:
     skipped length, or exit point and direction).  ``keep_transmittance=False``: a batched walk allocates no
     transmittance (it returns 0 rows): fresh memory costs ~2.5-14 ms of system time per MB on this VM (first
-    touch of 168 MB in a new process: 2.3 s of system time at load 2.4), and 80 channels x 512^2 rays is 168 MB."""
+    touch of 168 MB in a new process: 2.3 s of system time at load 2.4), and 80 channels x 512^2 rays is 168 MB.
+    ``order``: the rays' visiting order when the caller has it (:func:`ray_box_numba`)."""
     n = o.shape[0]
     nC = med[8].shape[2]
     # samples in vectorised batches (walk_batch): parallel straight walks in XYZ, and with channels without
@@ -154,7 +156,9 @@ def run_walk(stepper: str, o, d, t0, t1, u, ds, bg, med, step, op, n_extra: int,
         rays = [np.ascontiguousarray(a, dtype=np.float64) for a in (o, d, t0, t1, u)]
         bg = np.ascontiguousarray(bg, dtype=np.float64)
         size = chunk_rays(nC) if chunk is None else max(1, int(chunk))
-        if n >= LOCALITY_MIN_RAYS:
+        if order is not None:
+            order = np.ascontiguousarray(order, dtype=np.int64)
+        elif n >= LOCALITY_MIN_RAYS:
             order = locality_order(rays[0], rays[1], rays[2], rays[3], med[0], med[1], med[2].shape[:3])
         else:
             order = np.arange(n, dtype=np.int64)
@@ -221,14 +225,21 @@ def kernels_ready(n_channels: int) -> bool:
 
 def ray_box_numba(grid, o, d, kernels=None):
     """``grid.ray_box(o, d)`` (:func:`flamespec.transport.grid.ray_box_intersection`) by the compiled
-    :func:`flamespec.transport.walk_batch.box_kernel`: the same entry and exit parameters."""
+    :func:`flamespec.transport.walk_batch.box_kernel`: the same entry and exit parameters; with the rays' order of
+    :func:`flamespec.transport.ray_order.locality_order` (the same permutation; None below ``LOCALITY_MIN_RAYS``
+    rays, where the walk keeps the given order).  Returns ``(t_near, t_far, order)``."""
     o = np.ascontiguousarray(o, dtype=np.float64)
     d = np.ascontiguousarray(d, dtype=np.float64)
-    t0 = np.empty(o.shape[0])
-    t1 = np.empty(o.shape[0])
+    n = o.shape[0]
+    t0 = np.empty(n)
+    t1 = np.empty(n)
+    key = np.empty(n, dtype=np.int64)
     box_kernel(kernels)(o, d, np.ascontiguousarray(grid.bounds_min, dtype=np.float64),
-                        np.ascontiguousarray(grid.bounds_max, dtype=np.float64), t0, t1)
-    return t0, t1
+                        np.ascontiguousarray(grid.bounds_max, dtype=np.float64),
+                        np.ascontiguousarray(1.0 / grid.spacing, dtype=np.float64), np.asarray(grid.shape, dtype=np.int64),
+                        t0, t1, key)
+    order = np.argsort(key, kind="stable").astype(np.int64) if n >= LOCALITY_MIN_RAYS else None
+    return t0, t1, order
 
 
 def march_numba(medium: Medium, origins, directions, *, step_fraction: float = DEFAULT_STEP_FRACTION,
@@ -272,7 +283,7 @@ def march_numba(medium: Medium, origins, directions, *, step_fraction: float = D
     if not (t_min >= 0 and keps >= 0 and jeps >= 0):
         raise ValidationError("t_min_transmittance and skip thresholds must be >= 0")
     g = medium.grid
-    t0, t1 = ray_box_numba(g, o, d, kernels)
+    t0, t1, order = ray_box_numba(g, o, d, kernels)
     if skip_empty:
         maj = medium.majorant if medium.majorant is not None else build_majorant(medium, majorant_block)
         kmaj = np.ascontiguousarray(maj.kappa_max)
@@ -286,7 +297,7 @@ def march_numba(medium: Medium, origins, directions, *, step_fraction: float = D
     op = operation_arguments(medium.n_channels, t_min=t_min)
     out_L, out_T, out_s = run_walk("straight", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 1,
                                    parallel=True, xyz=medium.n_channels == 3, kernels=kernels,
-                                   keep_transmittance=return_transmittance)
+                                   keep_transmittance=return_transmittance, order=order)
     result = [out_L]
     if return_transmittance:
         result.append(out_T)

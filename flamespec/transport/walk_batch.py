@@ -36,8 +36,9 @@ from numba.extending import intrinsic
 from flamespec.transport.fastexp import FASTMATH
 from flamespec.transport.interp import (axis_cell, mix, table_interval, table_interval_checked, trilinear,
                                        upper_node, voxel_coordinate)
-from flamespec.transport.grid import slab_axis
+from flamespec.transport.grid import ray_at, slab_axis
 from flamespec.transport.kernels import Spec, default_factory
+from flamespec.transport.majorant import block_of
 from flamespec.transport.rte import add_background, segment_accumulate, series_holds, thin_parts, thin_series
 
 __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
@@ -447,24 +448,35 @@ channel_lanes = Spec(_channel_lanes, fastmath=FASTMATH, error_model="numpy", _nr
 # the straight rays' box entry and exit, before the walk
 # ----------------------------------------------------------------------------------------------------------
 
-def _box_rays(o, d, lo, hi, t_near, t_far):
+def _box_rays(o, d, lo, hi, inv_h, shape, t_near, t_far, key):
     """Entry and exit parameters of every ray through the box ``[lo, hi]``: the slab test of
     :func:`flamespec.transport.grid.ray_box_intersection` ray by ray (the same :func:`~flamespec.transport.grid.slab_axis`
-    per axis, the entry the largest of the three and 0, the exit the smallest: the same values)."""
+    per axis, the entry the largest of the three and 0, the exit the smallest: the same values); and the sort key of
+    :func:`flamespec.transport.ray_order.locality_order`, the linear index of the entry voxel (its clamped
+    :func:`flamespec.transport.majorant.block_of` with blocks of one voxel), -1 for a ray that misses the box."""
     for r in range(o.shape[0]):
         n0, f0 = slab_axis(o[r, 0], d[r, 0], lo[0], hi[0])
         n1, f1 = slab_axis(o[r, 1], d[r, 1], lo[1], hi[1])
         n2, f2 = slab_axis(o[r, 2], d[r, 2], lo[2], hi[2])
-        t_near[r] = max(max(max(n0, n1), n2), 0.0)
-        t_far[r] = min(min(f0, f1), f2)
+        a = max(max(max(n0, n1), n2), 0.0)
+        b = min(min(f0, f1), f2)
+        t_near[r] = a
+        t_far[r] = b
+        k = -1
+        if b > a:
+            i = block_of(ray_at(o[r, 0], d[r, 0], a), lo[0], inv_h[0], shape[0])
+            j = block_of(ray_at(o[r, 1], d[r, 1], a), lo[1], inv_h[1], shape[1])
+            k = (i * shape[1] + j) * shape[2] + block_of(ray_at(o[r, 2], d[r, 2], a), lo[2], inv_h[2], shape[2])
+        key[r] = k
 
 
 _BOX = {}
 
 
 def box_kernel(factory=None):
-    """The compiled :func:`_box_rays` (serial, ``nogil``): the box intersections of a march's rays without the
-    dozen full-size temporaries of the numpy form (on the 512^2 pool fire ~40 ms of one core before the walk)."""
+    """The compiled :func:`_box_rays` (serial, ``nogil``): the box intersections and locality keys of a march's rays
+    without the dozens of full-size temporaries of the numpy forms (on the 512^2 pool fire ~40 ms and ~15 ms of one
+    core before the walk; the kernel ~7 ms)."""
     f = default_factory() if factory is None else factory
     kern = _BOX.get(id(f))
     if kern is None or kern[0] is not f:

@@ -8,6 +8,7 @@ from flamespec.transport import interp, rte
 from flamespec.transport.grid import GridSpec
 from flamespec.transport.march_numpy import march_numpy, prepare_march
 from flamespec.transport.medium import Medium, MediumTables
+from flamespec.transport.ray_order import locality_order
 
 nbm = pytest.importorskip("flamespec.transport.march_numba")
 from flamespec.transport.kernels import default_factory  # noqa: E402
@@ -124,18 +125,21 @@ def test_checked_table_interval_is_verified_or_flagged(grid_kind):
 
 
 def test_compiled_box_intersection_is_the_numpy_one():
-    """ray_box_numba gives grid.ray_box's entry and exit parameters bit for bit: hits, misses, rays parallel to
-    a face (inside and outside its slab) and origins on a face or inside the box."""
+    """ray_box_numba gives grid.ray_box's entry and exit parameters bit for bit (hits, misses, rays parallel to
+    a face, inside and outside its slab, origins on a face or inside the box) and locality_order's order."""
     grid = _medium(0, 1, "uniform_T").grid
-    o, d, _ = _rays(3, n=4000)
+    o, d, _ = _rays(3, n=nbm.LOCALITY_MIN_RAYS + 1000)
     o[::17] = 0.25 * o[::17] / 3.0                     # origins inside the box
     o[1::19, 0] = grid.bounds_min[0]                   # origins on a face
     d[2::23, 1] = 0.0
     o[2::46, 1] = 5.0                                  # parallel to the y faces and outside their slab
-    t0, t1 = nbm.ray_box_numba(grid, o, d)
+    t0, t1, order = nbm.ray_box_numba(grid, o, d)
     r0, r1 = grid.ray_box(o, d)
     assert np.array_equal(t0, r0) and np.array_equal(t1, r1)
     assert np.any(t1 > t0) and np.any(t1 <= t0)
+    # and the walk's visiting order is locality_order's permutation
+    assert np.array_equal(order, locality_order(o, d, r0, r1, grid.bounds_min, 1.0 / grid.spacing, grid.shape))
+    assert nbm.ray_box_numba(grid, o[:100], d[:100])[2] is None    # few rays: the given order
 
 
 @pytest.mark.parametrize("n_channels", [12, 80])
