@@ -522,7 +522,10 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
             block = walk_xyz_block if operation == "xyz" else walk_channels_block
             rebind["_op_lanes"] = Spec(channel_lanes.fn, rebind={"_op_update": _channels_update_py},
                                        **channel_lanes.options)
-        rebind["_walk_block"] = Spec(block, rebind=rebind, **_BLOCK)
+        # the batched walks with the one fastmath flag "nnan" (a medium's fields and tables are finite and the slab
+        # test gives no NaN): min/max compile to single instructions instead of NaN-checked selects; every value
+        # is the same (no contraction, no reassociation)
+        rebind["_walk_block"] = Spec(block, rebind=rebind, **(dict(_BLOCK, fastmath={"nnan"}) if batched else _BLOCK))
         kern = (f, f.jit(_walk, rebind=rebind, parallel=bool(parallel), nogil=True, fastmath=False,
                          error_model="numpy"))
         _KERNELS[key] = kern
