@@ -17,7 +17,7 @@ import numpy as np
 from flamespec.errors import ValidationError
 from flamespec.transport.rte import segment_end
 
-__all__ = ["Majorant", "build_majorant", "block_extremum", "coarsen_max", "range_max", "block_of", "block_exit", "skip_to", "COARSEN"]
+__all__ = ["Majorant", "build_majorant", "block_extremum", "coarsen_max", "range_max", "block_of", "block_exit", "skip_to", "skip_test", "COARSEN"]
 
 #: Empty-space skipping looks first at blocks of COARSEN^3 majorant blocks (one jump over a large empty region).
 COARSEN = 4
@@ -204,3 +204,20 @@ def skip_to(t_exit, a0, a1, ur, k, ds):
     if kk > kn:
         kn = kk
     return segment_end(a0, a1, ur, kn - 1, ds), kn
+
+
+def skip_test(px, py, pz, t, o, d, lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj, n, block, cblock, keps, jeps):
+    """The skip test of the straight stepper at the point ``p = o + t d`` of a ray: whether its block may be skipped
+    (majorant bounds of kappa and emission at most ``keps``, ``jeps``), the coarse level first (``COARSEN^3`` blocks
+    of ``block`` voxels at a time, ``cblock = block * COARSEN``), and where the ray leaves the block that decided
+    (:func:`block_exit`: the coarse block when it may be skipped, else the fine one).  Scalars (the kernels)."""
+    bx = block_of(px, lo[0], inv_hc[0], ckmaj.shape[0])
+    by = block_of(py, lo[1], inv_hc[1], ckmaj.shape[1])
+    bz = block_of(pz, lo[2], inv_hc[2], ckmaj.shape[2])
+    if ckmaj[bx, by, bz] <= keps and cemaj[bx, by, bz] <= jeps:
+        return True, block_exit(o, d, t, lo, h, (bx, by, bz), cblock, n)
+    bx = block_of(px, lo[0], inv_hb[0], kmaj.shape[0])
+    by = block_of(py, lo[1], inv_hb[1], kmaj.shape[1])
+    bz = block_of(pz, lo[2], inv_hb[2], kmaj.shape[2])
+    t_exit = block_exit(o, d, t, lo, h, (bx, by, bz), block, n)
+    return kmaj[bx, by, bz] <= keps and emaj[bx, by, bz] <= jeps, t_exit

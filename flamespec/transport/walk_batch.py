@@ -7,8 +7,8 @@ rounding (measured on the 512^2 pool fire: 2.7e-16 relative; the phi series is e
 contraction here) and with the numpy reference to ~1e-15.  What changes is the shape of the work:
 
 1. the straight stepper of :mod:`flamespec.transport.walk_numba` gives the next segment (skipping empty blocks)
-   and then up to ``BATCH - 1`` further segments inside the block it found unskippable (its ``fill``: no skip
-   test is needed there; the stepper functions are bound by name, ``_step_*``, as in the generic walk);
+   and then :func:`straight_fill` up to ``BATCH - 1`` further segments, across unskippable blocks, up to the first
+   skippable one (the stepper functions are bound by name, ``_step_*``, as in the generic walk);
 2. three loops over the ``BATCH`` lanes without branches or loop-carried values, which LLVM vectorises (gathers of
    the 8 cell corners, of the table rows and nodes): cell and trilinear ``T`` and weight
    (:mod:`flamespec.transport.interp`), the table interval by :func:`flamespec.transport.interp.table_interval_checked`
@@ -38,11 +38,12 @@ from flamespec.transport.interp import (axis_cell, mix, table_interval, table_in
                                        upper_node, voxel_coordinate)
 from flamespec.transport.grid import ray_at, slab_axis
 from flamespec.transport.kernels import Spec, default_factory
-from flamespec.transport.majorant import block_of
-from flamespec.transport.rte import add_background, segment_accumulate, series_holds, thin_parts, thin_series
+from flamespec.transport.majorant import block_of, skip_test
+from flamespec.transport.rte import (add_background, segment_accumulate, segment_end, segment_midpoint, series_holds,
+                                    thin_parts, thin_series)
 
 __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
-           "stack_array", "flat_view", "box_kernel"]
+           "stack_array", "flat_view", "box_kernel", "straight_fill"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -52,6 +53,40 @@ BATCH = 8
 #: fractions, 26 interval, 27 table fraction.
 ROWS = 28
 
+
+
+def straight_fill(st, r, o, d, ds, lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj, nvec, skip, block, cblock, keps,
+                  jeps, more, buf, n, width):
+    """The straight stepper's segments after the one its ``next`` returned
+    (:func:`flamespec.transport.walk_numba`'s ``_straight_next``, whose state ``st`` this takes and returns), into
+    the lanes ``n, n+1, ... < width`` (rows 0-2 midpoint, row 3 length), up to the first one whose block may be
+    skipped: a sample that leaves the block found unskippable takes the skip test
+    (:func:`flamespec.transport.majorant.skip_test`) as ``_straight_next`` would, an unskippable block continues
+    the batch (measured: 8.7 % less CPU on the pool fire than ending the batch there), a skippable one ends it
+    and the next ``_straight_next`` skips it.  So the segments and the skipping are those of the generic walk.
+    Returns the state, the lanes filled and whether another segment follows."""
+    a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz = st
+    while more and n < width:
+        b = segment_end(a0, a1, ur, k, ds)
+        mid = segment_midpoint(prev, b)
+        px = ray_at(ox, dx, mid)
+        py = ray_at(oy, dy, mid)
+        pz = ray_at(oz, dz, mid)
+        if skip and mid > t_block_end:
+            empty, t_exit = skip_test(px, py, pz, mid, o[r], d[r], lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj,
+                                      nvec, block, cblock, keps, jeps)
+            if empty:
+                break
+            t_block_end = t_exit
+        buf[0, n] = px
+        buf[1, n] = py
+        buf[2, n] = pz
+        buf[3, n] = b - prev
+        prev = b
+        k += 1
+        more = b < a1
+        n += 1
+    return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), n, more
 
 
 def _unbound(*args):
@@ -312,7 +347,8 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
             buf[1, 0] = my
             buf[2, 0] = mz
             buf[3, 0] = seg
-            st, n, more = _step_fill(st, ds, s9, more, buf, 1, BATCH)
+            st, n, more = _step_fill(st, r, o, d, ds, lo, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13,
+                                     more, buf, 1, BATCH)
             _lanes_first(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv, kt1, et1, q1, w1, n_absorbers > 1)
             for a in range(1, n_absorbers):
                 _lanes_absorber(buf, a, F1, offs, nT, kt1, et1)
@@ -427,7 +463,8 @@ def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, o
             buf[1, 0] = my
             buf[2, 0] = mz
             buf[3, 0] = seg
-            st, n, more = _step_fill(st, ds, s9, more, buf, 1, BATCH)
+            st, n, more = _step_fill(st, r, o, d, ds, lo, s1, s2, s3, s4, s5, s6, s7, s8, s9, s10, s11, s12, s13,
+                                     more, buf, 1, BATCH)
             if n_absorbers > 0:
                 _lanes_cell(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv)
                 for a in range(1, n_absorbers):

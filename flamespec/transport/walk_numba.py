@@ -35,11 +35,12 @@ from flamespec.transport.grid import ray_at, slab_axis
 from flamespec.transport.interp import (axis_cell, mix, mix_bound, node_pair, node_sum, node_weights, table_interval, trilinear,
                                        upper_node, voxel_coordinate)
 from flamespec.transport.kernels import Spec, default_factory
-from flamespec.transport.majorant import block_exit, block_of, skip_to
+from flamespec.transport.majorant import skip_test, skip_to
 from flamespec.transport.rte import (add_background, is_short, is_thin, segment_end, segment_midpoint, segment_update,
                                     segment_update_optical, segment_update_short, segment_update_thin)
 from flamespec.transport.verlet import norm3, optical_direction, parameter_step, unit3, verlet_drift, verlet_kick
-from flamespec.transport.walk_batch import MAX_LANE_ABSORBERS, channel_lanes, walk_channels_block, walk_xyz_block
+from flamespec.transport.walk_batch import (MAX_LANE_ABSORBERS, channel_lanes, straight_fill, walk_channels_block,
+                                          walk_xyz_block)
 
 __all__ = ["STEPPERS", "OPERATIONS", "VECTOR_MIN_CHANNELS", "MAX_LANE_ABSORBERS", "walk_kernel"]
 
@@ -186,20 +187,9 @@ def _straight_next(st, r, o, d, ds, lo, inv_h, h, inv_hb, inv_hc, kmaj, emaj, ck
         pz = ray_at(oz, dz, mid)
         if skip and mid > t_block_end:
             # coarse level first: COARSEN^3 majorant blocks at a time
-            bx = block_of(px, lo[0], inv_hc[0], ckmaj.shape[0])
-            by = block_of(py, lo[1], inv_hc[1], ckmaj.shape[1])
-            bz = block_of(pz, lo[2], inv_hc[2], ckmaj.shape[2])
-            if ckmaj[bx, by, bz] <= keps and cemaj[bx, by, bz] <= jeps:
-                t_exit = block_exit(o[r], d[r], mid, lo, h, (bx, by, bz), cblock, nvec)
-                nxt, k = skip_to(t_exit, a0, a1, ur, k, ds)
-                skipped += nxt - prev
-                prev = nxt
-                continue
-            bx = block_of(px, lo[0], inv_hb[0], kmaj.shape[0])
-            by = block_of(py, lo[1], inv_hb[1], kmaj.shape[1])
-            bz = block_of(pz, lo[2], inv_hb[2], kmaj.shape[2])
-            t_exit = block_exit(o[r], d[r], mid, lo, h, (bx, by, bz), block, nvec)
-            if kmaj[bx, by, bz] <= keps and emaj[bx, by, bz] <= jeps:
+            empty, t_exit = skip_test(px, py, pz, mid, o[r], d[r], lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj,
+                                      nvec, block, cblock, keps, jeps)
+            if empty:
                 nxt, k = skip_to(t_exit, a0, a1, ur, k, ds)
                 skipped += nxt - prev
                 prev = nxt
@@ -210,28 +200,6 @@ def _straight_next(st, r, o, d, ds, lo, inv_h, h, inv_hb, inv_hc, kmaj, emaj, ck
         return (a0, a1, ur, b, k + 1, t_block_end, skipped, ox, oy, oz, dx, dy, dz), True, px, py, pz, b - prev, \
             b < a1
     return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), False, 0.0, 0.0, 0.0, 0.0, False
-
-
-def _straight_fill(st, ds, skip, more, buf, n, width):
-    """The segments after the one :func:`_straight_next` returned, while their midpoints stay in the block it found
-    unskippable (so no skip test is due), into the lanes ``n, n+1, ... < width`` of the batched walk
-    (:mod:`flamespec.transport.walk_batch`: rows 0-2 midpoint, row 3 length).  Returns the state, the lanes
-    filled and whether another segment follows."""
-    a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz = st
-    while more and n < width:
-        b = segment_end(a0, a1, ur, k, ds)
-        mid = segment_midpoint(prev, b)
-        if skip and mid > t_block_end:
-            break
-        buf[0, n] = ray_at(ox, dx, mid)
-        buf[1, n] = ray_at(oy, dy, mid)
-        buf[2, n] = ray_at(oz, dz, mid)
-        buf[3, n] = b - prev
-        prev = b
-        k += 1
-        more = b < a1
-        n += 1
-    return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), n, more
 
 
 def _straight_finish(st, r, out_x):
@@ -518,7 +486,7 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
                   "_op_segment": o_segment, "_op_finish": o_finish}
         block = _walk_block
         if batched:   # samples in batches, vectorised (walk_batch)
-            rebind["_step_fill"] = _straight_fill
+            rebind["_step_fill"] = straight_fill
             block = walk_xyz_block if operation == "xyz" else walk_channels_block
             rebind["_op_lanes"] = Spec(channel_lanes.fn, rebind={"_op_update": _channels_update_py},
                                        **channel_lanes.options)
