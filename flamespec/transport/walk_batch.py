@@ -20,8 +20,12 @@ contraction here) and with the numpy reference to ~1e-15.  What changes is the s
 
 The lanes live in a stack array (:func:`stack_array`): LLVM knows it aliases none of the fields and tables, so it
 vectorises the loops without run-time overlap checks (with heap scratch arrays it does not vectorise them).
+The fields and tables are read through 1-D views (:func:`flat_view`) at the cell's flat index plus fixed corner
+offsets, with unsigned indices: no index multiplications, no wrap-around code in the gathers.
 Measured (pool fire 512^2 at 256^3, 31 M samples, XYZ, 1 thread, load ~3): 68 -> 42-45 core-ns per sample
-(benchmarks/results/march.md, "Step 11, session 3").  Nothing here computes physics itself: every formula is
+(benchmarks/results/march.md, "Step 11, session 3"); 2 threads, idle: 43.9 -> 29.5 core-ns, 0.733 -> 0.468 s
+of wall for the whole march ("Step 11, session 4").  :func:`box_kernel` gives the march's box entry and exit
+and its rays' locality order (:func:`flamespec.transport.march_numba.ray_box_numba`).  Nothing here computes physics itself: every formula is
 a call of a shared function (``tests/transport/test_one_copy.py`` checks this module's bodies too).
 """
 
