@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from flamespec.transport.march_numba import medium_arguments, operation_arguments, run_walk, use_parallel
+from flamespec.transport.march_numba import (medium_arguments, operation_arguments, ray_box_numba, run_walk,
+                                            use_parallel)
 from flamespec.transport.options import DEFAULT_CHORD_SAMPLES
 
 __all__ = ["march_refractive_numba"]
@@ -42,7 +43,8 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
         Validated ray origins [m] and unit directions.
     t0, t1 : ndarray, shape (N,), or None
         Box entry and exit parameters of the straight rays [m] (no march where ``t1 <= t0``); None: computed here
-        (``grid.ray_box``; the straight march's compiled box test and ray order would serve here as well).
+        (by the straight march's compiled box test, :func:`flamespec.transport.march_numba.ray_box_numba`, which also
+        gives the rays' locality order).
     u : ndarray, shape (N,)
         Jitter offsets in [0, 1).
     ds : float
@@ -86,8 +88,10 @@ def march_refractive_numba(medium, field, o, d, t0, t1, u, ds: float, bg, t_min:
     nC = medium.n_channels
     op = operation_arguments(nC, t_min=t_min)
     batched = (batched is None or batched) and t_min == 0.0
-    if t0 is None or t1 is None:
-        t0, t1 = g.ray_box(o, d)
+    order = None
+    if t0 is None or t1 is None:   # the straight march's compiled box test, with its ray order
+        t0, t1, order = ray_box_numba(g, o, d, kernels)
     L, T, x = run_walk("bent", o, d, t0, t1, u, ds, bg, medium_arguments(medium), step, op, 6,
-                       parallel=use_parallel(o.shape[0], parallel), xyz=nC == 3, kernels=kernels, batched=batched)
+                       parallel=use_parallel(o.shape[0], parallel), xyz=nC == 3, kernels=kernels, batched=batched,
+                       order=order)
     return L, T, np.ascontiguousarray(x[:, :3]), np.ascontiguousarray(x[:, 3:])

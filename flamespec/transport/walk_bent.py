@@ -186,12 +186,15 @@ def bent_next_batch(st, r, o, d, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _a6
     return st, True, mx, my, mz, length, more
 
 
-def bent_fill(st, ds, _skip, more, buf, n, width):
+def bent_fill(st, _r, _o, _d, ds, _lo, _s1, _s2, _s3, _s4, _s5, _s6, _s7, _s8, _s9, _s10, _s11, _s12, _s13, more, buf,
+              n, width):
     """Further pieces into the lanes ``n, n+1, ... < width`` of the batched walk (:mod:`flamespec.transport.walk_batch`:
     rows 0-2 midpoint, row 3 length), across chords; a chord used up is followed at once by the next one, so the
     next batch's lane 0 (:func:`bent_next_batch`) finds a piece pending.  Only without early termination: a batch
     spans chords, so a ray stopped inside it would record a later chord than the one it stopped in.  Returns the
-    state, the lanes filled and whether another piece follows."""
+    state, the lanes filled and whether another piece follows.  The signature of
+    :func:`flamespec.transport.walk_batch.straight_fill` (the batched walk calls either); the ray and the stepper's
+    arrays are not needed here."""
     while more:
         if st[23] >= st[24]:
             st = _chord(st)

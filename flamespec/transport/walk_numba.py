@@ -36,10 +36,11 @@ from flamespec.transport.grid import ray_at
 from flamespec.transport.interp import (mix, mix_bound, node_pair, node_sum, node_weights, table_interval, trilinear,
                                        upper_node)
 from flamespec.transport.kernels import Spec, default_factory
-from flamespec.transport.majorant import block_exit, block_of, skip_to
+from flamespec.transport.majorant import skip_test, skip_to
 from flamespec.transport.rte import (add_background, is_short, is_thin, segment_end, segment_midpoint, segment_update,
                                     segment_update_optical, segment_update_short, segment_update_thin)
-from flamespec.transport.walk_batch import MAX_LANE_ABSORBERS, channel_lanes, walk_channels_block, walk_xyz_block
+from flamespec.transport.walk_batch import (MAX_LANE_ABSORBERS, channel_lanes, straight_fill, walk_channels_block,
+                                          walk_xyz_block)
 from flamespec.transport.walk_bent import (bent_fill, bent_finish, bent_next, bent_next_batch, bent_start, field_value,
                                           lower_cell)
 
@@ -167,20 +168,9 @@ def _straight_next(st, r, o, d, ds, lo, inv_h, h, inv_hb, inv_hc, kmaj, emaj, ck
         pz = ray_at(oz, dz, mid)
         if skip and mid > t_block_end:
             # coarse level first: COARSEN^3 majorant blocks at a time
-            bx = block_of(px, lo[0], inv_hc[0], ckmaj.shape[0])
-            by = block_of(py, lo[1], inv_hc[1], ckmaj.shape[1])
-            bz = block_of(pz, lo[2], inv_hc[2], ckmaj.shape[2])
-            if ckmaj[bx, by, bz] <= keps and cemaj[bx, by, bz] <= jeps:
-                t_exit = block_exit(o[r], d[r], mid, lo, h, (bx, by, bz), cblock, nvec)
-                nxt, k = skip_to(t_exit, a0, a1, ur, k, ds)
-                skipped += nxt - prev
-                prev = nxt
-                continue
-            bx = block_of(px, lo[0], inv_hb[0], kmaj.shape[0])
-            by = block_of(py, lo[1], inv_hb[1], kmaj.shape[1])
-            bz = block_of(pz, lo[2], inv_hb[2], kmaj.shape[2])
-            t_exit = block_exit(o[r], d[r], mid, lo, h, (bx, by, bz), block, nvec)
-            if kmaj[bx, by, bz] <= keps and emaj[bx, by, bz] <= jeps:
+            empty, t_exit = skip_test(px, py, pz, mid, o[r], d[r], lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj,
+                                      nvec, block, cblock, keps, jeps)
+            if empty:
                 nxt, k = skip_to(t_exit, a0, a1, ur, k, ds)
                 skipped += nxt - prev
                 prev = nxt
@@ -191,28 +181,6 @@ def _straight_next(st, r, o, d, ds, lo, inv_h, h, inv_hb, inv_hc, kmaj, emaj, ck
         return (a0, a1, ur, b, k + 1, t_block_end, skipped, ox, oy, oz, dx, dy, dz), True, px, py, pz, b - prev, \
             b < a1
     return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), False, 0.0, 0.0, 0.0, 0.0, False
-
-
-def _straight_fill(st, ds, skip, more, buf, n, width):
-    """The segments after the one :func:`_straight_next` returned, while their midpoints stay in the block it found
-    unskippable (so no skip test is due), into the lanes ``n, n+1, ... < width`` of the batched walk
-    (:mod:`flamespec.transport.walk_batch`: rows 0-2 midpoint, row 3 length).  Returns the state, the lanes
-    filled and whether another segment follows."""
-    a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz = st
-    while more and n < width:
-        b = segment_end(a0, a1, ur, k, ds)
-        mid = segment_midpoint(prev, b)
-        if skip and mid > t_block_end:
-            break
-        buf[0, n] = ray_at(ox, dx, mid)
-        buf[1, n] = ray_at(oy, dy, mid)
-        buf[2, n] = ray_at(oz, dz, mid)
-        buf[3, n] = b - prev
-        prev = b
-        k += 1
-        more = b < a1
-        n += 1
-    return (a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz), n, more
 
 
 def _straight_finish(st, r, out_x):
@@ -390,7 +358,7 @@ def _channels_finish(acc, L, Tc, bg):
 STEPPERS = {"straight": (_straight_start, _straight_next, _straight_finish),
             "bent": (bent_start, bent_next, bent_finish)}
 #: The steppers' first segment and fill of a batch in the batched walk (:mod:`flamespec.transport.walk_batch`).
-BATCH_STEPS = {"straight": (_straight_next, _straight_fill), "bent": (bent_next_batch, bent_fill)}
+BATCH_STEPS = {"straight": (_straight_next, straight_fill), "bent": (bent_next_batch, bent_fill)}
 OPERATIONS = {"xyz": (_xyz_start, _xyz_segment, _xyz_finish),
               "channels": (_channels_start, _channels_segment, _channels_finish)}
 #: The walk of a block of rays: one function with the stepper, the operation and the formulas inlined in numba
@@ -428,7 +396,10 @@ def walk_kernel(stepper: str, operation: str, parallel: bool, factory=None, batc
             block = walk_xyz_block if operation == "xyz" else walk_channels_block
             rebind["_op_lanes"] = Spec(channel_lanes.fn, rebind={"_op_update": _channels_update_py},
                                        **channel_lanes.options)
-        rebind["_walk_block"] = Spec(block, rebind=rebind, **_BLOCK)
+        # the batched walks with the one fastmath flag "nnan" (a medium's fields and tables are finite and the slab
+        # test gives no NaN): min/max compile to single instructions instead of NaN-checked selects; every value
+        # is the same (no contraction, no reassociation)
+        rebind["_walk_block"] = Spec(block, rebind=rebind, **(dict(_BLOCK, fastmath={"nnan"}) if batched else _BLOCK))
         kern = (f, f.jit(_walk, rebind=rebind, parallel=bool(parallel), nogil=True, fastmath=False,
                          error_model="numpy"))
         _KERNELS[key] = kern
