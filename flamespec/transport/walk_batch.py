@@ -47,7 +47,7 @@ from flamespec.transport.rte import (add_background, segment_accumulate, segment
                                     thin_parts, thin_series)
 
 __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
-           "stack_array", "flat_view", "box_kernel", "straight_fill"]
+           "stack_array", "flat_view", "box_kernel", "straight_fill", "corner_flat", "corner_offsets"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -154,16 +154,16 @@ def _at(A, i):
     return A[np.uint64(i)]
 
 
-def _corner_flat(F1, c, offs, fx, fy, fz):
+def corner_flat(F1, c, offs, fx, fy, fz):
     """:func:`_corner` on the flattened fields ``F1``: ``c`` is the flat index of the cell's lower corner and
-    component, ``offs`` the offsets of the 8 corners (:func:`_corner_offsets`); the same values, so the same
+    component, ``offs`` the offsets of the 8 corners (:func:`corner_offsets`); the same values, so the same
     trilinear to the bit."""
     o0, o1, o2, o3, o4, o5, o6, o7 = offs
     return trilinear(_at(F1, c + o0), _at(F1, c + o1), _at(F1, c + o2), _at(F1, c + o3), _at(F1, c + o4),
                      _at(F1, c + o5), _at(F1, c + o6), _at(F1, c + o7), fx, fy, fz)
 
 
-def _corner_offsets(F):
+def corner_offsets(F):
     """Flat offsets of the 8 corners ``(i0|i1, j0|j1, k0|k1)`` of a cell of the packed fields from its lower corner,
     in the order of :func:`flamespec.transport.interp.trilinear`: the upper node is the next one on every axis of
     two or more nodes (:func:`flamespec.transport.interp.upper_node` of a lower node, which is at most ``n - 2``)
@@ -187,8 +187,8 @@ def _lanes_first(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv, kt1, 
         iy, fy = axis_cell(voxel_coordinate(buf[1, j], lo[1], inv_h[1]), ny)
         iz, fz = axis_cell(voxel_coordinate(buf[2, j], lo[2], inv_h[2]), nz)
         c = int(((ix * ny + iy) * nz + iz) * nF)
-        it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv, _corner_flat(F1, c, offs, fx, fy, fz))
-        w = w1 * _corner_flat(F1, c + q1, offs, fx, fy, fz)
+        it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv, corner_flat(F1, c, offs, fx, fy, fz))
+        w = w1 * corner_flat(F1, c + q1, offs, fx, fy, fz)
         r = it * 3
         buf[4, j] = mix(0.0, w, _at(kt1, r), _at(kt1, r + 3), ft)
         buf[5, j] = mix(0.0, w, _at(kt1, r + 1), _at(kt1, r + 4), ft)
@@ -213,7 +213,7 @@ def _lanes_absorber(buf, a, F1, offs, nT, kt1, et1):
     for j in range(BATCH):
         c = int(buf[20, j])
         ft = buf[27, j]
-        w = _corner_flat(F1, c + a + 1, offs, buf[23, j], buf[24, j], buf[25, j])
+        w = corner_flat(F1, c + a + 1, offs, buf[23, j], buf[24, j], buf[25, j])
         r = (a * nT + int(buf[26, j])) * 3
         buf[4, j] = mix(buf[4, j], w, _at(kt1, r), _at(kt1, r + 3), ft)
         buf[5, j] = mix(buf[5, j], w, _at(kt1, r + 1), _at(kt1, r + 4), ft)
@@ -326,7 +326,7 @@ def walk_xyz_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, order,
     F1 = flat_view(F)
     kt1 = flat_view(ktab)
     et1 = flat_view(etab)
-    offs = _corner_offsets(F)
+    offs = corner_offsets(F)
     nT = ktab.shape[1]
     buf = stack_array(ROWS, BATCH)
     for r in range(ROWS):
@@ -397,7 +397,7 @@ def _lanes_cell(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv):
         iy, fy = axis_cell(voxel_coordinate(buf[1, j], lo[1], inv_h[1]), ny)
         iz, fz = axis_cell(voxel_coordinate(buf[2, j], lo[2], inv_h[2]), nz)
         c = int(((ix * ny + iy) * nz + iz) * nF)
-        T = _corner_flat(F1, c, offs, fx, fy, fz)
+        T = corner_flat(F1, c, offs, fx, fy, fz)
         it, ft, ok = table_interval_checked(tg, tdi, tkind, torig, tinv, T)
         buf[4, j] = T
         buf[19, j] = ok * 1.0
@@ -407,13 +407,13 @@ def _lanes_cell(buf, lo, inv_h, F, F1, offs, tg, tdi, tkind, torig, tinv):
         buf[25, j] = fz
         buf[26, j] = it
         buf[27, j] = ft
-        buf[28, j] = _corner_flat(F1, c + 1, offs, fx, fy, fz)
+        buf[28, j] = corner_flat(F1, c + 1, offs, fx, fy, fz)
 
 
 def _lanes_weight(buf, a, F1, offs):
     """Every lane: absorber ``a``'s weight (trilinear at the lane's cell), into row ``28 + a``."""
     for j in range(BATCH):
-        buf[28 + a, j] = _corner_flat(F1, int(buf[20, j]) + a + 1, offs, buf[23, j], buf[24, j], buf[25, j])
+        buf[28 + a, j] = corner_flat(F1, int(buf[20, j]) + a + 1, offs, buf[23, j], buf[24, j], buf[25, j])
 
 
 def _channel_lanes(buf, n, n_absorbers, ktab, etab, kb, wa, kap, jj, L, Tc, t_min, sig, emission, tg, tdi, tkind,
@@ -446,7 +446,7 @@ def walk_channels_block(rb, o, d, t0, t1, u, ds, bg, med, step, op, ray_block, o
     sig, W, has_sig, has_w, emission, t_min = op
     n_absorbers = F.shape[3] - 1
     F1 = flat_view(F)
-    offs = _corner_offsets(F)
+    offs = corner_offsets(F)
     buf = stack_array(CHANNEL_ROWS, BATCH)
     for r in range(CHANNEL_ROWS):
         for j in range(BATCH):

@@ -29,6 +29,7 @@ from __future__ import annotations
 from flamespec.transport.grid import ray_at, slab_axis
 from flamespec.transport.interp import axis_cell, trilinear, upper_node, voxel_coordinate
 from flamespec.transport.rte import segment_midpoint
+from flamespec.transport.walk_batch import corner_flat, corner_offsets, flat_view
 from flamespec.transport.verlet import (chord_count, chord_fraction, chord_piece, norm3, optical_direction,
                                         parameter_step, unit3, verlet_drift, verlet_kick)
 
@@ -61,7 +62,7 @@ def bent_start(r, o, d, t0, t1, u, ds, lo, inv_h, hi, nfield, force, _a4, _a5, _
                _f1, _f2):
     """State of a bent ray entering the box at ``o + t0 d`` (module docstring; ``k`` samples per chord)."""
     nx, ny, nz = nfield.shape[0], nfield.shape[1], nfield.shape[2]
-    env = (lo, hi, force, inv_h, max_steps, k)
+    env = (lo, hi, force, inv_h, max_steps, k, flat_view(force), corner_offsets(force))
     if t1[r] > t0[r]:
         rx = ray_at(o[r, 0], d[r, 0], t0[r])
         ry = ray_at(o[r, 1], d[r, 1], t0[r])
@@ -84,7 +85,7 @@ def _chord(st):
     when it leaves the box; its pieces start at 0."""
     rx, ry, rz, Px, Py, Pz, Dx, Dy, Dz, hstep, frac, steps, qx, qy, qz, ax, ay, az, cx, cy, cz, piece, last, j, m, \
         kk, cmore, env = st
-    lo, hi, force, inv_h, max_steps, k = env
+    lo, hi, force, inv_h, max_steps, k, force1, offs = env
     nx, ny, nz = force.shape[0], force.shape[1], force.shape[2]
     hh = frac * hstep
     Phx = verlet_kick(Px, Dx, hh)
@@ -120,10 +121,12 @@ def _chord(st):
             by = ray_at(ry, cy, f)
             bz = ray_at(rz, cz, f)
         last = norm3(ex - bx, ey - by, ez - bz)
-    i0, i1, j0, j1, k0, k1, fx, fy, fz = point_cell(ex, ey, ez, lo, inv_h, nx, ny, nz)
-    Dx = field_value(force, 0, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-    Dy = field_value(force, 1, i0, i1, j0, j1, k0, k1, fx, fy, fz)
-    Dz = field_value(force, 2, i0, i1, j0, j1, k0, k1, fx, fy, fz)
+    # the force at the chord's end: the cell's flat index and the corners at fixed offsets (walk_batch's lanes)
+    i0, j0, k0, fx, fy, fz = lower_cell(ex, ey, ez, lo, inv_h, nx, ny, nz)
+    c = ((i0 * ny + j0) * nz + k0) * 3
+    Dx = corner_flat(force1, c, offs, fx, fy, fz)
+    Dy = corner_flat(force1, c + 1, offs, fx, fy, fz)
+    Dz = corner_flat(force1, c + 2, offs, fx, fy, fz)
     Px = verlet_kick(Phx, Dx, hh)
     Py = verlet_kick(Phy, Dy, hh)
     Pz = verlet_kick(Phz, Dz, hh)
