@@ -55,6 +55,7 @@ def test_uniform_index_is_straight_and_matches_the_straight_march(k, backend, nC
     t0, t1 = med.grid.ray_box(o, d)
     hit = t1 > t0
     np.testing.assert_allclose(xp[hit], o[hit] + t1[hit, None] * d[hit], atol=1e-12)
+    np.testing.assert_array_equal(xp[~hit], o[~hit])      # a ray that misses the box exits where it started
 
 
 @pytest.mark.parametrize("k", [1, 2, 4, 5])

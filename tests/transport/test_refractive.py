@@ -6,7 +6,6 @@ import pytest
 from flamespec.errors import ValidationError
 from flamespec.optics.refractive_index import refractive_index_grid
 from flamespec.transport.grid import GridSpec
-from flamespec.transport.march_numpy import march_numpy
 from flamespec.transport.medium import Medium, MediumTables
 from flamespec.transport.refractive import (
     integrate_ray,
@@ -92,30 +91,6 @@ def _medium(shape=(6, 7, 8), seed=0):
     em = kap * np.array([[[1.0], [20.0], [90.0]]])
     tables = MediumTables(Tg, kap, em, ("x",), channel_kind="spectral")
     return Medium(grid, T, rng.random(shape), tables), T
-
-
-def _rays(n, seed=1):
-    rng = np.random.default_rng(seed)
-    o = np.column_stack([np.full(n, -0.5), rng.uniform(-0.12, 0.12, n), rng.uniform(-0.02, 0.22, n)])
-    d = np.column_stack([np.ones(n), rng.uniform(-0.2, 0.2, n), rng.uniform(-0.2, 0.2, n)])
-    return o, d / np.linalg.norm(d, axis=1, keepdims=True)
-
-
-def test_uniform_index_march_equals_straight_march():
-    """With n uniform the bent march visits the straight march's segments (same jitter offsets)."""
-    med, _ = _medium()
-    o, d = _rays(300)
-    u = np.random.default_rng(5).random(300)
-    ref, Tref = march_numpy(med, o, d, offsets=u, background=[0.5, 0.25], return_transmittance=True)
-    L, Tr, xp, xd = march_refractive(med, np.full(med.grid.shape, 1.00027), o, d, offsets=u,
-                                     background=[0.5, 0.25])
-    np.testing.assert_allclose(L, ref, rtol=1e-11, atol=1e-14)
-    np.testing.assert_allclose(Tr, Tref, rtol=1e-11, atol=1e-14)
-    np.testing.assert_allclose(xd, d, atol=1e-14)
-    t0, t1 = med.grid.ray_box(o, d)
-    hit = t1 > t0
-    np.testing.assert_allclose(xp[hit], o[hit] + t1[hit, None] * d[hit], atol=1e-12)
-    np.testing.assert_array_equal(xp[~hit], o[~hit])
 
 
 def test_hot_core_bends_rays_towards_cold_air():
