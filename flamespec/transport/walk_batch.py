@@ -47,7 +47,7 @@ from flamespec.transport.rte import (add_background, segment_accumulate, segment
                                     thin_parts, thin_series)
 
 __all__ = ["BATCH", "MAX_LANE_ABSORBERS", "walk_xyz_block", "walk_channels_block", "channel_lanes", "lane_exact",
-           "stack_array", "flat_view", "box_kernel", "straight_fill", "corner_flat", "corner_offsets"]
+           "stack_array", "flat_view", "box_kernel", "straight_fill", "straight_sample", "corner_flat", "corner_offsets"]
 
 #: Samples per batch (lanes).  Measured on the pool fire (XYZ, 1 thread, CPU per sample): 4 lanes 55.5 ns,
 #: 8 lanes 42-47 ns, 16 lanes 46-48 ns, 32 lanes 72 ns (not vectorised), the generic walk 66-71 ns.
@@ -57,6 +57,16 @@ BATCH = 8
 #: fractions, 26 interval, 27 table fraction.
 ROWS = 28
 
+
+
+def straight_sample(st, prev, k, ds):
+    """The straight stepper's segment ``k`` after ``prev`` of the ray in state ``st``
+    (:func:`flamespec.transport.rte.segment_end`): its end, its midpoint parameter and the midpoint (the one copy
+    for :mod:`flamespec.transport.walk_numba`'s ``_straight_next`` and :func:`straight_fill`)."""
+    a0, a1, ur, _prev, _k, _t_block_end, _skipped, ox, oy, oz, dx, dy, dz = st
+    b = segment_end(a0, a1, ur, k, ds)
+    mid = segment_midpoint(prev, b)
+    return b, mid, ray_at(ox, dx, mid), ray_at(oy, dy, mid), ray_at(oz, dz, mid)
 
 
 def straight_fill(st, r, o, d, ds, lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj, nvec, skip, block, cblock, keps,
@@ -71,11 +81,7 @@ def straight_fill(st, r, o, d, ds, lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cem
     Returns the state, the lanes filled and whether another segment follows."""
     a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz = st
     while more and n < width:
-        b = segment_end(a0, a1, ur, k, ds)
-        mid = segment_midpoint(prev, b)
-        px = ray_at(ox, dx, mid)
-        py = ray_at(oy, dy, mid)
-        pz = ray_at(oz, dz, mid)
+        b, mid, px, py, pz = straight_sample(st, prev, k, ds)
         if skip and mid > t_block_end:
             empty, t_exit = skip_test(px, py, pz, mid, o[r], d[r], lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj,
                                       nvec, block, cblock, keps, jeps)

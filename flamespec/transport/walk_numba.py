@@ -32,15 +32,14 @@ import numpy as np
 from numba import prange
 
 from flamespec.transport.fastexp import FASTMATH, exp_phi_fast
-from flamespec.transport.grid import ray_at
 from flamespec.transport.interp import (mix, mix_bound, node_pair, node_sum, node_weights, table_interval, trilinear,
                                        upper_node)
 from flamespec.transport.kernels import Spec, default_factory
 from flamespec.transport.majorant import skip_test, skip_to
-from flamespec.transport.rte import (add_background, is_short, is_thin, segment_end, segment_midpoint, segment_update,
-                                    segment_update_optical, segment_update_short, segment_update_thin)
-from flamespec.transport.walk_batch import (MAX_LANE_ABSORBERS, channel_lanes, straight_fill, walk_channels_block,
-                                          walk_xyz_block)
+from flamespec.transport.rte import (add_background, is_short, is_thin, segment_update, segment_update_optical,
+                                    segment_update_short, segment_update_thin)
+from flamespec.transport.walk_batch import (MAX_LANE_ABSORBERS, channel_lanes, straight_fill, straight_sample,
+                                          walk_channels_block, walk_xyz_block)
 from flamespec.transport.walk_bent import (bent_fill, bent_finish, bent_next, bent_next_batch, bent_start, field_value,
                                           lower_cell)
 
@@ -161,11 +160,7 @@ def _straight_next(st, r, o, d, ds, lo, inv_h, h, inv_hb, inv_hc, kmaj, emaj, ck
     """The next segment of :func:`flamespec.transport.rte.segment_end`, past skippable majorant blocks."""
     a0, a1, ur, prev, k, t_block_end, skipped, ox, oy, oz, dx, dy, dz = st
     while prev < a1:
-        b = segment_end(a0, a1, ur, k, ds)
-        mid = segment_midpoint(prev, b)
-        px = ray_at(ox, dx, mid)
-        py = ray_at(oy, dy, mid)
-        pz = ray_at(oz, dz, mid)
+        b, mid, px, py, pz = straight_sample(st, prev, k, ds)
         if skip and mid > t_block_end:
             # coarse level first: COARSEN^3 majorant blocks at a time
             empty, t_exit = skip_test(px, py, pz, mid, o[r], d[r], lo, h, inv_hb, inv_hc, kmaj, emaj, ckmaj, cemaj,

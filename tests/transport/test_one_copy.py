@@ -212,12 +212,14 @@ def test_kernels_come_only_from_the_factory():
 
 def test_kernel_pieces_call_shared_formulas():
     """The formulas the walk calls are the very functions of the shared modules."""
-    from flamespec.transport import walk_bent, walk_numba
+    from flamespec.transport import walk_batch, walk_bent, walk_numba
 
-    for name, mod in (("segment_end", rte), ("segment_midpoint", rte), ("segment_update", rte),
-                      ("segment_update_thin", rte), ("add_background", rte), ("trilinear", interp), ("mix", interp),
-                      ("table_interval", interp), ("ray_at", grid)):
+    for name, mod in (("segment_update", rte), ("segment_update_thin", rte), ("add_background", rte),
+                      ("trilinear", interp), ("mix", interp), ("table_interval", interp)):
         assert getattr(walk_numba, name) is getattr(mod, name), name
+    # the straight stepper's samples (walk_batch.straight_sample, for the generic and the batched walks)
+    for name, mod in (("segment_end", rte), ("segment_midpoint", rte), ("ray_at", grid)):
+        assert getattr(walk_batch, name) is getattr(mod, name), name
     for name, mod in (("axis_cell", interp), ("trilinear", interp), ("slab_axis", grid), ("ray_at", grid),
                       ("segment_midpoint", rte), ("verlet_kick", verlet), ("verlet_drift", verlet), ("norm3", verlet),
                       ("chord_count", verlet), ("chord_fraction", verlet), ("chord_piece", verlet)):
